@@ -1,0 +1,1 @@
+"""Benchmarks for the loop area (registered with berenson.bench.register)."""

@@ -1,0 +1,1 @@
+"""Benchmarks for the population area (registered with berenson.bench.register)."""

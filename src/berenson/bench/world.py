@@ -1,0 +1,1 @@
+"""Benchmarks for the world area (registered with berenson.bench.register)."""

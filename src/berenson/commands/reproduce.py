@@ -1,0 +1,17 @@
+"""``berenson reproduce``: placeholder while being built (replaced by the owning work)."""
+
+from __future__ import annotations
+
+import argparse
+
+from berenson.errors import BerensonError
+
+HELP = "(reproduce: under construction)"
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    pass
+
+
+def run(args: argparse.Namespace) -> int:
+    raise BerensonError("berenson reproduce is not built yet")

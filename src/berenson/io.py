@@ -1,0 +1,135 @@
+"""Safe file input and output: atomic writes and image reading with one-line errors."""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+from typing import IO, Any
+
+import numpy as np
+
+from berenson.errors import BerensonError
+
+_IMAGE_SUFFIXES = {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".pgm", ".ppm", ".webp"}
+
+
+@contextlib.contextmanager
+def atomic_open(path: str | os.PathLike[str], mode: str = "w") -> Iterator[IO[Any]]:
+    """Open a temporary file beside ``path``; on success rename it over ``path``.
+
+    A crash (or exception) while writing leaves any previous file at ``path`` intact.
+    """
+    if mode not in ("w", "wb"):
+        raise ValueError("atomic_open writes only: mode 'w' or 'wb'")
+    target = Path(path)
+    parent = target.parent if str(target.parent) else Path(".")
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise BerensonError(f"cannot create folder ({exc.strerror})", path=parent) from None
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=parent)
+    except OSError as exc:
+        raise BerensonError(f"cannot write here ({exc.strerror})", path=target) from None
+    try:
+        with os.fdopen(fd, mode, **({} if "b" in mode else {"encoding": "utf-8"})) as fh:
+            yield fh
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, target)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+
+
+def write_json(path: str | os.PathLike[str], data: Any) -> None:
+    """Write ``data`` as indented JSON, atomically."""
+    with atomic_open(path, "w") as fh:
+        json.dump(data, fh, indent=2, sort_keys=False, default=_json_default)
+        fh.write("\n")
+
+
+def write_text(path: str | os.PathLike[str], text: str) -> None:
+    """Write a text file atomically."""
+    with atomic_open(path, "w") as fh:
+        fh.write(text)
+
+
+def _json_default(obj: Any) -> Any:
+    if isinstance(obj, np.integer):
+        return int(obj)
+    if isinstance(obj, np.floating):
+        return float(obj)
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, Path):
+        return str(obj)
+    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
+
+
+def read_image(path: str | os.PathLike[str], *, gray: bool = True) -> np.ndarray:
+    """Read an image file as uint8 (grayscale by default), with a clear error if it is not one.
+
+    Raises
+    ------
+    BerensonError
+        If the file is missing, unreadable, empty, truncated or not an image.
+    """
+    import cv2
+
+    p = Path(path)
+    if not p.exists():
+        raise BerensonError("no such file", path=p)
+    if p.is_dir():
+        raise BerensonError("is a folder, not an image", path=p)
+    try:
+        raw = p.read_bytes()
+    except OSError as exc:
+        raise BerensonError(f"cannot read ({exc.strerror})", path=p) from None
+    if not raw:
+        raise BerensonError("empty file, not an image", path=p)
+    buf = np.frombuffer(raw, dtype=np.uint8)
+    flag = cv2.IMREAD_GRAYSCALE if gray else cv2.IMREAD_COLOR
+    img = cv2.imdecode(buf, flag)
+    if img is None or img.size == 0:
+        kind = "truncated or corrupt image" if _looks_like_image(raw) else "not an image"
+        raise BerensonError(kind, path=p)
+    if _looks_truncated(raw):
+        raise BerensonError("truncated or corrupt image", path=p)
+    return img
+
+
+def _looks_like_image(raw: bytes) -> bool:
+    magic = (b"\x89PNG", b"\xff\xd8", b"BM", b"II*\x00", b"MM\x00*", b"P5", b"P6", b"RIFF")
+    return raw.startswith(magic)
+
+
+def _looks_truncated(raw: bytes) -> bool:
+    # OpenCV silently decodes a cut JPEG or PNG (grey fill); the end markers tell.
+    if raw.startswith(b"\x89PNG"):
+        return b"IEND" not in raw[-32:]
+    if raw.startswith(b"\xff\xd8"):
+        return not raw.rstrip(b"\x00").endswith(b"\xff\xd9")
+    return False
+
+
+def is_image_path(path: str | os.PathLike[str]) -> bool:
+    """True if the file name has a common image suffix."""
+    return Path(path).suffix.lower() in _IMAGE_SUFFIXES
+
+
+def write_image(path: str | os.PathLike[str], image: np.ndarray) -> None:
+    """Write an image (PNG by suffix) atomically."""
+    import cv2
+
+    p = Path(path)
+    ok, buf = cv2.imencode(p.suffix or ".png", image)
+    if not ok:
+        raise BerensonError("cannot encode image", path=p)
+    with atomic_open(p, "wb") as fh:
+        fh.write(buf.tobytes())

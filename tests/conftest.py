@@ -1,0 +1,18 @@
+"""Shared fixtures. Real images come from ``$BERENSON_DATA`` (default ``../shared/data``)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from berenson.paths import dev_data_dir
+
+
+@pytest.fixture(scope="session")
+def dev_data() -> Path:
+    """``../shared/data/dev`` (or ``$BERENSON_DATA/dev``); skips the test when absent."""
+    d = dev_data_dir()
+    if not d.is_dir():
+        pytest.skip(f"real-image data not found at {d} (set BERENSON_DATA to the shared data folder)")
+    return d
