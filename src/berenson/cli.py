@@ -22,6 +22,7 @@ COMMANDS = [
     "test",
     "eval",
     "reproduce",
+    "scenes",
     "world",
     "demo",
     "population",

@@ -22,6 +22,7 @@ AREAS = [
     "berenson.bench.world",
     "berenson.bench.loop",
     "berenson.bench.population",
+    "berenson.bench.scenes",
 ]
 
 
@@ -43,17 +44,12 @@ def all_benchmarks() -> dict[str, BenchFn]:
 
 
 def rate(fn: Callable[[], object], *, min_time_s: float = 0.5, min_calls: int = 3) -> float:
-    """Calls per second of ``fn``: repeat until ``min_time_s`` has passed; best of batches."""
+    """Calls per second of ``fn``, repeated until ``min_time_s`` has passed (after a warm-up)."""
     fn()  # warm-up
     calls, start = 0, time.perf_counter()
-    best = 0.0
     while True:
-        t0 = time.perf_counter()
         fn()
-        dt = time.perf_counter() - t0
         calls += 1
-        best = max(best, 1.0 / dt if dt > 0 else float("inf"))
         if calls >= min_calls and time.perf_counter() - start >= min_time_s:
             break
-    elapsed = time.perf_counter() - start
-    return calls / elapsed
+    return calls / (time.perf_counter() - start)

@@ -1,17 +1,84 @@
-"""``berenson demo``: placeholder while being built (replaced by the owning work)."""
+"""``berenson demo``: teach Berenson in the simulated museum, let it visit, write the report."""
 
 from __future__ import annotations
 
 import argparse
+import math
 
 from berenson.errors import BerensonError
 
-HELP = "(demo: under construction)"
+HELP = "teach Berenson, let it visit the simulated museum alone, and write an HTML report"
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    pass
+    p.add_argument(
+        "--minutes", type=float, default=2.0, help="simulated minutes of visit (default 2)"
+    )
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument(
+        "--museum", metavar="FILE", default=None, help="museum file (default: the built-in museum)"
+    )
+    p.add_argument(
+        "--out", metavar="DIR", default="out/demo", help="report folder (default out/demo)"
+    )
+    p.add_argument(
+        "--habituation", action="store_true", help="stop in front of liked artworks for a while"
+    )
+    p.add_argument(
+        "--vision-hz", type=float, default=15.0, help="camera frames per second (default 15, seeds)"
+    )
+    p.add_argument(
+        "--head-port", metavar="PORT", default=None, help="SSC-32 serial port for the real head"
+    )
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
 def run(args: argparse.Namespace) -> int:
-    raise BerensonError("berenson demo is not built yet")
+    from rich.console import Console
+
+    from berenson.experiments.visit import VisitParams, run_visit
+    from berenson.experiments.visit_report import write_report
+
+    if not (math.isfinite(args.minutes) and 0 < args.minutes <= 600):
+        raise BerensonError(f"must be in (0, 600], got {args.minutes:g}", path="--minutes")
+    if not (math.isfinite(args.vision_hz) and 0 < args.vision_hz <= 60):
+        raise BerensonError(f"must be in (0, 60], got {args.vision_hz:g}", path="--vision-hz")
+    museum = None
+    if args.museum is not None:
+        from berenson.world.museum import load_museum
+
+        museum = load_museum(args.museum)
+    console = Console(stderr=True)
+    params = VisitParams(
+        visit_s=args.minutes * 60.0, vision_hz=args.vision_hz, habituation=args.habituation
+    )
+
+    def warn(msg: str) -> None:
+        console.print(f"[yellow]berenson: warning: {msg}[/yellow]")
+
+    if args.quiet or not console.is_terminal:
+        result = run_visit(
+            params, museum=museum, rng=args.seed, head_port=args.head_port, warn=warn
+        )
+    else:
+        from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+        with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed:.0f}/{task.total:.0f} s"),
+                      TimeRemainingColumn(), console=console, transient=True) as prog:  # fmt: skip
+            task = prog.add_task("visiting", total=params.visit_s)
+            result = run_visit(params, museum=museum, rng=args.seed, head_port=args.head_port, warn=warn,
+                               progress=lambda t: prog.update(task, completed=t))  # fmt: skip
+    files = write_report(result, args.out)
+    s = result.summary
+    agree = s["expression_agreement"]
+    print(f"Berenson learned {s['taught_views']} views of {len(result.taught)} artworks "
+          f"({sum(v == 'positive' for v in result.taught.values())} liked, "
+          f"{sum(v == 'negative' for v in result.taught.values())} disliked), then visited for {s['visit_s']:.0f} s.")  # fmt: skip
+    print(f"  walked {s['distance_m']:.1f} m, {s['collisions']} collisions; near liked artworks "
+          f"{s['time_near_liked_s']:.0f} s, near disliked {s['time_near_disliked_s']:.0f} s "
+          f"(approach ratio {s['approach_ratio']:.2f})")  # fmt: skip
+    print(f"  face agreed with the taught value in "
+          f"{'n/a' if agree is None else f'{100 * agree:.0f} %'} of {s['agreement_frames']} frames filled by an artwork; "
+          f"head: {s['head']}")  # fmt: skip
+    print(f"  report: {files['html']}  summary: {files['summary']}")
+    return 0

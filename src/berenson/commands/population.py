@@ -1,17 +1,214 @@
-"""``berenson population``: placeholder while being built (replaced by the owning work)."""
+"""``berenson population``: the robot-population study (lab vs museum cumulative learning)."""
 
 from __future__ import annotations
 
 import argparse
 
-from berenson.errors import BerensonError
-
-HELP = "(population: under construction)"
+HELP = "robot population study: lab/museum cumulative learning and preference diversity"
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    pass
+    d = p.add_argument_group("data")
+    d.add_argument("--data", choices=("builtin", "dev"), default="builtin",
+                   help="builtin: scikit-image pictures (default); dev: COIL-100 as the lab, "
+                        "paintings as the museum, from the shared dev data")  # fmt: skip
+    d.add_argument(
+        "--dev-dir", metavar="DIR", help="the dev data folder (default $BERENSON_DATA/dev)"
+    )
+    d.add_argument("--lab", metavar="CSV", help="lab database (image,label,x,y[,object])")
+    d.add_argument("--museum", metavar="CSV", help="museum database (image,label,x,y,object,day)")
+    d.add_argument(
+        "--tests", metavar="CSV", help="test images with goals (image,gx,gy,tolerance,goal)"
+    )
+    d.add_argument("--goal-seed", type=int, metavar="N",
+                   help="choose the goals again with this seed (default: the shipped goals)")  # fmt: skip
+    s = p.add_argument_group("protocol (defaults: the Paladyn seed)")
+    s.add_argument("--robots", type=int, default=16, help="robots in P, split in P1/P2 pairs (16)")
+    s.add_argument("--seed", type=int, default=0, help="seed of the run (default 0)")
+    s.add_argument("--eps1-lab", type=float, default=0.3, help="T1 learning rate (0.3)")
+    s.add_argument("--eps1-museum", type=float, default=0.6, help="T2 learning rate (0.6)")
+    s.add_argument("--t1-per-object", type=int, default=17, help="T1 images per lab object (17)")
+    s.add_argument("--check-per-object", type=int, default=5,
+                   help="lab images per object for the Table 1 checks (5)")  # fmt: skip
+    s.add_argument("--points", type=int, default=200, help="focus points scanned = the cap (200)")
+    s.add_argument("--no-checks", action="store_true", help="skip the Table 1 recognition checks")
+    s.add_argument("--same-order", action="store_true",
+                   help="all robots learn T1 in the same order (default: each its own)")  # fmt: skip
+    s.add_argument("--model", choices=("nm", "om"), default="nm", help="brain model (nm)")
+    s.add_argument("--neurons", type=int, metavar="N",
+                   help="SAW neurons per robot (default the seeds' 500; more keeps every lab view)")  # fmt: skip
+    s.add_argument("--robot", metavar="MODULE:FACTORY",
+                   help="another robot factory (called with labels=, rng=); default the Brain")  # fmt: skip
+    r = p.add_argument_group("running")
+    r.add_argument("--workers", type=int, default=1, help="local worker processes (default 1)")
+    r.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="run on this Dask cluster")
+    r.add_argument(
+        "--retries", type=int, default=2, help="retries of a robot whose worker died (2)"
+    )
+    r.add_argument("--out", metavar="DIR",
+                   help="write tables (CSV, markdown), plots, HTML and per-robot results here; "
+                        "a killed run resumes from it")  # fmt: skip
+    r.add_argument("--fresh", action="store_true", help="discard earlier robot results in --out")
+    r.add_argument("--json", metavar="PATH", help="write the population JSON here")
+    r.add_argument("--sweep", metavar="FIELD=V1,V2,...",
+                   help="run once per value of a protocol field (e.g. eps1_t2=0.3,0.6,0.9); "
+                        "each in --out/FIELD=V, a summary in --out/sweep.csv")  # fmt: skip
+    r.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def _study(args: argparse.Namespace):
+    from pathlib import Path
+
+    from berenson.errors import BerensonError
+    from berenson.experiments import datasets as ds
+
+    user = [args.lab, args.museum, args.tests]
+    if any(user) and not all(user):
+        raise BerensonError("give --lab, --museum and --tests together (or none of them)")
+    if all(user):
+        data = ds.load_study(args.lab, args.museum, args.tests, name="user")
+    else:
+        if args.data == "dev":
+            import os
+
+            from berenson.paths import dev_data_dir
+
+            dev = Path(args.dev_dir) if args.dev_dir else dev_data_dir()
+            if not dev.is_dir():
+                raise BerensonError(
+                    "dev data folder not found (set --dev-dir or BERENSON_DATA)", path=dev
+                )
+            os.environ["BERENSON_DATA"] = str(dev.parent)  # so dev: references resolve there
+        data = ds.shipped_study(args.data)
+    if args.goal_seed is not None:
+        import dataclasses
+
+        data = dataclasses.replace(
+            data, tests=ds.choose_goals([g.image for g in data.tests], rng=args.goal_seed)
+        )
+    return data
 
 
 def run(args: argparse.Namespace) -> int:
-    raise BerensonError("berenson population is not built yet")
+    import shutil
+    from pathlib import Path
+
+    from berenson.errors import BerensonError
+    from berenson.experiments import population as pop
+    from berenson.experiments.population_report import clean_json, write_report
+    from berenson.io import write_json, write_text
+
+    try:
+        params = pop.PopulationParams(
+            n_robots=args.robots,
+            eps1_t1=args.eps1_lab,
+            eps1_t2=args.eps1_museum,
+            t1_per_object=args.t1_per_object,
+            check_per_object=args.check_per_object,
+            n_points=args.points,
+            checks=not args.no_checks,
+            shuffle_t1=not args.same_order,
+        )
+    except ValueError as exc:
+        raise BerensonError(f"bad option: {exc}") from None
+    if args.retries < 0:
+        raise BerensonError("--retries must be >= 0")
+    if args.robot:
+        spec = pop.RobotSpec(args.robot)
+    else:
+        options: list[tuple[str, object]] = [("model", args.model)]
+        if args.neurons is not None:
+            from berenson.neural.saw import SAWParams
+
+            try:
+                options.append(("saw", SAWParams(n_max=args.neurons)))
+            except ValueError as exc:
+                raise BerensonError(f"bad --neurons: {exc}") from None
+        spec = pop.RobotSpec(options=tuple(options))
+    data = _study(args)
+    out = Path(args.out) if args.out else None
+    if out is not None and out.exists() and not out.is_dir():
+        raise BerensonError("--out must be a folder", path=out)
+    runs: list[tuple[str, object, pop.PopulationParams, Path | None]] = [("", None, params, out)]
+    if args.sweep:
+        import dataclasses
+
+        name, values = pop.parse_sweep(args.sweep)
+        runs = []
+        for v in values:
+            try:
+                pv = dataclasses.replace(params, **{name: v})
+            except ValueError as exc:
+                raise BerensonError(f"--sweep {name}={v}: {exc}") from None
+            runs.append((name, v, pv, out / f"{name}={v}" if out is not None else None))
+    summaries = []
+    for name, value, pv, folder in runs:
+        if folder is not None and args.fresh:
+            shutil.rmtree(folder / "robots", ignore_errors=True)
+            (folder / "manifest.json").unlink(missing_ok=True)
+        result = pop.run_population(
+            data,
+            pv,
+            spec=spec,
+            rng=args.seed,
+            out_dir=folder,
+            workers=args.workers,
+            scheduler=args.scheduler,
+            max_retries=args.retries,
+            progress=not args.quiet,
+        )
+        summary = pop.analyse(result)
+        summary["seed"] = args.seed
+        if folder is not None:
+            write_report(summary, pop.iteration_matrices(result), folder)
+        if name:
+            print(f"--- {name} = {value}")
+            summary["sweep"] = {"field": name, "value": value}
+        _print(summary, result)
+        summaries.append(summary)
+    if args.sweep and out is not None:
+        write_text(out / "sweep.csv", _sweep_csv(summaries))
+    if args.json:
+        write_json(args.json, clean_json(summaries if args.sweep else summaries[0]))
+    return 0
+
+
+def _sweep_csv(summaries: list[dict]) -> str:
+    cols = ["mean_iterations", "deviation", "mean_min_iterations", "successes"]
+    head = ["field", "value", "fisher_p", "p2_more", "p1_more", "lab_before", "lab_after"]
+    head += [f"{p}_{c}" for p in ("P", "P1", "P2") for c in cols]
+    lines = [",".join(head)]
+    for s in summaries:
+        lab, m = s["lab_recognition"], s["mad_comparison"]
+        row = [s["sweep"]["field"], s["sweep"]["value"], s["fisher_p"], m["p2_more"], m["p1_more"],
+               lab["before"], lab["after"]]  # fmt: skip
+        row += [s["populations"][p][c] for p in ("P", "P1", "P2") for c in cols]
+        lines.append(",".join("" if v is None else str(v) for v in row))
+    return "\n".join(lines) + "\n"
+
+
+def _print(s: dict, result) -> None:
+    pops = s["populations"]
+    print(
+        f"{s['n_robots']} robots, {s['n_test_images']} test images, cap {s['cap']} "
+        f"({result.resumed} resumed, {result.retried} retried, {result.seconds:.1f} s)"
+    )
+    print(f"{'':24}{'P':>8}{'P1':>8}{'P2':>8}")
+    for key, name in (
+        ("mean_iterations", "mean of iterations"),
+        ("deviation", "deviation"),
+        ("mean_min_iterations", "mean of min"),
+        ("successes", "successes"),
+    ):
+        print(f"{name:24}" + "".join(f"{pops[p][key]:8.1f}" for p in ("P", "P1", "P2")))
+    m = s["mad_comparison"]
+    print(
+        f"MAD P2 > P1 on {m['p2_more']}, P1 > P2 on {m['p1_more']}, identical {m['identical']} "
+        f"of N = {m['n_trials']}; Fisher p = {s['fisher_p']:.3g}"
+    )
+    lab = s["lab_recognition"]
+    if lab["before"] is not None:
+        print(
+            f"P2 lab recognition {100 * lab['before']:.1f} % before, {100 * lab['after']:.1f} % after; "
+            f"museum learned {100 * lab['museum_learned']:.1f} %"
+        )

@@ -1,17 +1,56 @@
-"""``berenson reproduce``: placeholder while being built (replaced by the owning work)."""
+"""``berenson reproduce NAME``: rerun a table or figure of the seeds, printed beside theirs."""
 
 from __future__ import annotations
 
 import argparse
 
-from berenson.errors import BerensonError
+from berenson.commands._common import add_brain_options
 
-HELP = "(reproduce: under construction)"
+HELP = "reproduce a table or figure of the papers (recognition: Paladyn sec. 5, RO-MAN Fig. 8-9, Table II)"
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    pass
+    from berenson.experiments.reproduce import ENTRIES, KINDS
+
+    p.add_argument("entry", choices=sorted(ENTRIES), metavar="NAME",
+                   help="; ".join(f"{k}: {v}" for k, v in ENTRIES.items()))  # fmt: skip
+    p.add_argument("--kind", action="append", choices=KINDS,
+                   help="scene kind (repeatable; default: coil and paintings from the shared data)")  # fmt: skip
+    p.add_argument("--data", metavar="DIR", help="the dev data folder (default $BERENSON_DATA/dev or ../shared/data/dev)")
+    p.add_argument("--out", metavar="DIR", default="out/reproduce", help="scenes, report and figures")
+    p.add_argument("--seed", type=int, default=0, help="seed of the scenes and the learning order")
+    p.add_argument("--test-per-object", type=int, default=100, help="test images per object (seeds: 100)")
+    p.add_argument("--model", choices=("nm", "om"), default="nm", help=argparse.SUPPRESS)
+    p.add_argument("--quiet", action="store_true", help="no progress bars")
+    add_brain_options(p)
 
 
 def run(args: argparse.Namespace) -> int:
-    raise BerensonError("berenson reproduce is not built yet")
+    from pathlib import Path
+
+    from rich.console import Console
+    from rich.table import Table
+
+    from berenson.commands._common import brain_params
+    from berenson.errors import BerensonError
+    from berenson.experiments.reproduce import comparison_rows, run_recognition, write_report
+
+    if args.test_per_object < 1:
+        raise BerensonError("--test-per-object must be >= 1")
+    kinds = tuple(dict.fromkeys(args.kind or ("coil", "paintings")))
+    params = brain_params(args)
+    out = Path(args.out)
+    results = run_recognition(kinds=kinds, out_dir=out, data_dir=Path(args.data) if args.data else None,
+                              seed=args.seed, test_per_object=args.test_per_object, params=params,
+                              progress=not args.quiet)  # fmt: skip
+    console = Console()
+    for res in results:
+        t = Table(title=f"{args.entry}: {res.kind} scenes, seed {args.seed}")
+        for col in ("figure", "seeds", "OM", "NM"):
+            t.add_column(col, justify="left" if col in ("figure", "seeds") else "right")
+        for row in comparison_rows(res):
+            t.add_row(*row)
+        console.print(t)
+    write_report(results, out, entry=args.entry, params=params)
+    console.print(f"report: {out / (args.entry + '.md')}, {out / (args.entry + '.json')}")
+    return 0

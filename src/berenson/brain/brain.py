@@ -1,0 +1,444 @@
+"""The brain: what (SAW + value LMS) and where (theta_L LMS + voting) on focus-point views.
+
+A :class:`Brain` learns from (image, value, optional centre) and answers for an image with
+the winning value, the winning position and the per-view details. It is saved to a single
+``.npz`` file (no pickle) with JSON metadata carrying a format version.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import io
+import json
+import zipfile
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+
+from berenson.brain.where import Model, WhereParams, centre_index, decide, position_on_axis
+from berenson.errors import BerensonError
+from berenson.io import atomic_open
+from berenson.neural.lms import LMS, LMSParams
+from berenson.neural.population_code import PopulationCode
+from berenson.neural.saw import SAW, SAWParams
+from berenson.vision.frontend import FrontEnd, FrontEndParams, Views
+
+FORMAT = "berenson-brain"
+FORMAT_VERSION = 1
+EMOTIONAL_VALUES = ("positive", "negative", "neutral", "surprise")
+
+
+@dataclass(frozen=True)
+class BrainParams:
+    """Everything a brain needs besides what it learned.
+
+    Parameters
+    ----------
+    model : {"nm", "om"}
+        New model (normalisation + competition) or old model (plain what x where).
+    eps1 : float
+        Learning rate of the value and position LMS (0.3 for a first learning).
+    neutral_factor : float
+        The constant neutral input learns this much slower (1e-4: 10 000 times).
+    value_readout : {"oev", "wta"}
+        What a view votes with: its value vector ``OEV`` (rectified), or the one-hot ``EI``
+        after the WTA.
+    """
+
+    model: Model = "nm"
+    eps1: float = 0.3
+    neutral_factor: float = 1e-4
+    value_readout: Literal["oev", "wta"] = "oev"
+    frontend: FrontEndParams = field(default_factory=FrontEndParams)
+    saw: SAWParams = field(default_factory=SAWParams)
+    where: WhereParams = field(default_factory=WhereParams)
+
+    def __post_init__(self) -> None:
+        if self.model not in ("nm", "om"):
+            raise ValueError(f"model must be 'nm' or 'om', got {self.model!r}")
+        if not 0.0 < self.eps1 <= 1.0:
+            raise ValueError(f"eps1 must be in (0, 1], got {self.eps1}")
+        if not 0.0 <= self.neutral_factor <= 1.0:
+            raise ValueError(f"neutral_factor must be in [0, 1], got {self.neutral_factor}")
+        if self.value_readout not in ("oev", "wta"):
+            raise ValueError(f"value_readout must be oev or wta, got {self.value_readout!r}")
+        if self.saw.n_inputs != self.frontend.n_view:
+            raise ValueError(
+                f"saw.n_inputs ({self.saw.n_inputs}) must equal the view size "
+                f"({self.frontend.n_view} = n_rings x n_angles)"
+            )
+
+    def replace(self, **changes: object) -> BrainParams:
+        """A copy with some fields changed (nested: ``where=WhereParams(...)``)."""
+        return dataclasses.replace(self, **changes)  # type: ignore[arg-type]
+
+    def to_dict(self) -> dict:
+        """Plain JSON-able dict."""
+        return dataclasses.asdict(self)
+
+    @classmethod
+    def from_dict(cls, d: dict) -> BrainParams:
+        """Inverse of :meth:`to_dict` (unknown keys are an error)."""
+        d = dict(d)
+        fe = FrontEndParams(**d.pop("frontend", {}))
+        saw = SAWParams(**d.pop("saw", {}))
+        where = WhereParams(**d.pop("where", {}))
+        return cls(frontend=fe, saw=saw, where=where, **d)
+
+
+@dataclass
+class Answer:
+    """What the brain says of one image (positions in pixels of the working frame).
+
+    Attributes
+    ----------
+    label : str or None
+        Winning value (None when no view was recognised).
+    label_index : int
+    position : (x, y) or None
+        Winning position.
+    activity : float
+        Competition (NM) or vote (OM) activity at the winner.
+    competition, competition_y : (E, M) arrays
+        The competition fields on x and y (OM: the plain valence-modulated votes).
+    points : (k, 2) focus points; views : (k, N) their log-polar views
+    point_labels : (k,) int, value index of each view after the WTA (-1: not recognised)
+    point_values : (k, E) the value vector each view votes with
+    votes : (k, 2) the object centre (x, y) each view votes for (NaN: no vote)
+    neurons : (k,) recognised SAW neuron (-1: none)
+    feeling : (E,) share of the recognised views whose feeling state (EI) is each value
+    """
+
+    label: str | None
+    label_index: int
+    position: tuple[float, float] | None
+    activity: float
+    competition: np.ndarray
+    competition_y: np.ndarray
+    points: np.ndarray
+    views: np.ndarray
+    point_labels: np.ndarray
+    point_values: np.ndarray
+    votes: np.ndarray
+    neurons: np.ndarray
+    feeling: np.ndarray
+    labels: tuple[str, ...] = ()
+
+    def point_label_names(self) -> list[str | None]:
+        """Value name of each focus point (None where not recognised)."""
+        return [self.labels[i] if i >= 0 else None for i in self.point_labels]
+
+
+@dataclass
+class _Perception:
+    views: Views
+    neurons: np.ndarray
+    vf: np.ndarray
+    oev: np.ndarray  # (k, E)
+    ei: np.ndarray  # (k,) WTA of OEV, -1 where not recognised
+    cx: np.ndarray  # voted centre index on x (NaN when not recognised)
+    cy: np.ndarray
+
+
+class Brain:
+    """Berenson's visual brain: learns values and positions of local views, answers images.
+
+    Parameters
+    ----------
+    params : BrainParams, optional
+    labels : sequence of str
+        The values to learn (default: positive, negative, neutral, surprise). Any strings
+        work (object names, for instance); "neutral", if present, gets the constant input.
+    """
+
+    def __init__(
+        self, params: BrainParams | None = None, labels: Sequence[str] = EMOTIONAL_VALUES
+    ) -> None:
+        self.params = params or BrainParams()
+        labels = tuple(str(x) for x in labels)
+        if not labels:
+            raise ValueError("labels must not be empty")
+        if len(set(labels)) != len(labels):
+            raise ValueError(f"labels must be unique, got {labels}")
+        self.labels = labels
+        p = self.params
+        self.frontend = FrontEnd(p.frontend)
+        self.saw = SAW(p.saw)
+        neutral = labels.index("neutral") if "neutral" in labels else None
+        n = p.saw.n_max
+        self.values = LMS(LMSParams(n, len(labels), p.eps1, neutral, p.neutral_factor))
+        self.code_x = PopulationCode(p.where.m_x, p.frontend.width_px, p.where.sigma)
+        self.code_y = PopulationCode(p.where.m_y, p.frontend.height_px, p.where.sigma)
+        self.theta_lx = LMS(LMSParams(n, p.where.m_x, p.eps1))
+        self.theta_ly = LMS(LMSParams(n, p.where.m_y, p.eps1))
+        self.n_learned_ = 0  # learning images seen
+
+    # -- helpers -----------------------------------------------------------------------
+    @property
+    def n_neurons(self) -> int:
+        """Recruited SAW neurons."""
+        return self.saw.n_used
+
+    def label_index(self, label: str) -> int:
+        """Index of a value; ValueError if unknown."""
+        try:
+            return self.labels.index(label)
+        except ValueError:
+            raise ValueError(f"unknown label {label!r}; known: {', '.join(self.labels)}") from None
+
+    def copy(self) -> Brain:
+        """An independent deep copy (for robot populations)."""
+        new = Brain(self.params, self.labels)
+        new.saw = self.saw.copy()
+        new.values = self.values.copy()
+        new.theta_lx = self.theta_lx.copy()
+        new.theta_ly = self.theta_ly.copy()
+        new.n_learned_ = self.n_learned_
+        return new
+
+    # -- learning ----------------------------------------------------------------------
+    def learn(
+        self,
+        image: np.ndarray,
+        label: str,
+        centre: tuple[float, float] | None = None,
+        *,
+        eps1: float | None = None,
+        neutral_speedup: float = 1.0,
+    ) -> int:
+        """Learn one teaching image: its central views get ``label`` and their positions.
+
+        Parameters
+        ----------
+        image : array
+            The camera image (any size; resampled to the working frame).
+        label : str
+            The value to associate (one of ``labels``).
+        centre : (x, y), optional
+            The object's centre in pixels of ``image`` (None: the image centre, i.e. the
+            teacher centred the object).
+        eps1 : float, optional
+            Learning rate for this image (default ``params.eps1``).
+        neutral_speedup : float
+            Multiplies the constant neutral association (the operator's speed-up).
+
+        Returns
+        -------
+        int
+            Number of neurons recruited by this image.
+        """
+        e = self.label_index(label)
+        views = self.frontend.extract(image, learning=True)
+        return self.learn_views(views, e, centre, eps1=eps1, neutral_speedup=neutral_speedup)
+
+    def learn_views(
+        self,
+        views: Views,
+        label_index: int,
+        centre: tuple[float, float] | None = None,
+        *,
+        eps1: float | None = None,
+        neutral_speedup: float = 1.0,
+    ) -> int:
+        """:meth:`learn` on views already extracted (``centre`` in original-image pixels)."""
+        fp = self.params.frontend
+        if centre is None:
+            cx, cy = (fp.width_px - 1) / 2.0, (fp.height_px - 1) / 2.0
+        else:
+            cx, cy = float(centre[0]) * views.scale[0], float(centre[1]) * views.scale[1]
+        target_ev = np.zeros(len(self.labels))
+        target_ev[label_index] = 1.0
+        # positions as if the object had been centred
+        rel_x = views.points[:, 0] - cx + (fp.width_px - 1) / 2.0
+        rel_y = views.points[:, 1] - cy + (fp.height_px - 1) / 2.0
+        tx = self.code_x.encode(rel_x)
+        ty = self.code_y.encode(rel_y)
+        recruited = 0
+        for i in range(len(views)):
+            step = self.saw.learn(views.views[i])
+            if step.recycled:
+                for g in (self.values, self.theta_lx, self.theta_ly):
+                    g.weights_[step.winner] = 0.0
+            recruited += step.recruited
+            self.values.learn_sparse(
+                step.winner, step.vf, target=target_ev, eps=eps1, neutral_speedup=neutral_speedup
+            )
+            self.theta_lx.learn_sparse(step.winner, step.vf, target=tx[i], eps=eps1)
+            self.theta_ly.learn_sparse(step.winner, step.vf, target=ty[i], eps=eps1)
+        self.n_learned_ += 1
+        return recruited
+
+    # -- perception --------------------------------------------------------------------
+    def _perceive(self, image: np.ndarray, n_points: int | None) -> _Perception:
+        views = self.frontend.extract(image, n_points=n_points, learning=False)
+        return self._perceive_views(views)
+
+    def _perceive_views(self, views: Views) -> _Perception:
+        neurons, vf = self.saw.recognise(views.views)
+        oev = self.values.output_sparse(neurons, vf)
+        ok = neurons >= 0
+        ei = np.where(ok, np.argmax(oev, axis=1), -1) if len(oev) else np.zeros(0, np.int64)
+        lx = np.argmax(self.theta_lx.weights_[np.clip(neurons, 0, None)], axis=1)
+        ly = np.argmax(self.theta_ly.weights_[np.clip(neurons, 0, None)], axis=1)
+        w = self.params.where
+        dx = self.code_x.to_index(views.points[:, 0]) if len(views) else np.zeros(0)
+        dy = self.code_y.to_index(views.points[:, 1]) if len(views) else np.zeros(0)
+        cx = np.where(ok, centre_index(dx, lx, w.m_x, circular=w.circular), np.nan)
+        cy = np.where(ok, centre_index(dy, ly, w.m_y, circular=w.circular), np.nan)
+        return _Perception(views, neurons, vf, oev, ei, cx, cy)
+
+    def _vote_values(self, per: _Perception) -> np.ndarray:
+        if self.params.value_readout == "wta":
+            v = np.zeros_like(per.oev)
+            ok = per.ei >= 0
+            v[np.flatnonzero(ok), per.ei[ok]] = np.maximum(per.oev[ok, per.ei[ok]], 0.0)
+            return v
+        return np.maximum(per.oev, 0.0)
+
+    def answer(
+        self, image: np.ndarray, *, n_points: int | None = None, model: Model | None = None
+    ) -> Answer:
+        """Test mode (vigilance 0.78, 15 points): the winning value and position."""
+        return self.answer_models(image, n_points=n_points, models=(model or self.params.model,))[
+            model or self.params.model
+        ]
+
+    def answer_models(
+        self, image: np.ndarray, *, n_points: int | None = None, models: Sequence[Model] = ("nm", "om")
+    ) -> dict[str, Answer]:
+        """Answers of several models from one perception of ``image`` (same views, votes)."""
+        per = self._perceive(image, n_points)
+        return {m: self._decide(per, m) for m in models}
+
+    def _decide(self, per: _Perception, model: Model) -> Answer:
+        w = self.params.where
+        values = self._vote_values(per)
+        rx = decide(per.cx, values, w.m_x, w, model)
+        e = rx.label_index
+        if e >= 0:
+            ry_idx = position_on_axis(per.cy, values, e, w.m_y, w, model)
+            ry = decide(per.cy, values, w.m_y, w, model)
+            pos = (float(self.code_x.to_px(rx.position_index)), float(self.code_y.to_px(ry_idx)))
+            label: str | None = self.labels[e]
+            comp_y = ry.competition
+        else:
+            pos, label = None, None
+            comp_y = np.zeros((len(self.labels), w.m_y))
+        k = len(per.views)
+        ok = per.ei >= 0
+        feeling = np.zeros(len(self.labels))
+        if ok.any():
+            feeling = np.bincount(per.ei[ok], minlength=len(self.labels)) / ok.sum()
+        votes = np.stack([self.code_x.to_px(per.cx), self.code_y.to_px(per.cy)], axis=1) if k else np.zeros((0, 2))
+        return Answer(
+            label=label,
+            label_index=e,
+            position=pos,
+            activity=rx.activity,
+            competition=rx.competition if rx.competition.size else np.zeros((len(self.labels), w.m_x)),
+            competition_y=comp_y,
+            points=per.views.points,
+            views=per.views.views,
+            point_labels=per.ei,
+            point_values=values,
+            votes=votes,
+            neurons=per.neurons,
+            feeling=feeling,
+            labels=self.labels,
+        )
+
+    def scan(self, image: np.ndarray, *, n_points: int = 200) -> Answer:
+        """Scan up to ``n_points`` focus points in saliency order (population study).
+
+        The per-point values are in ``point_labels`` (the WTA of each view's value).
+        """
+        return self.answer(image, n_points=n_points)
+
+    def observe(self, image: np.ndarray, *, neutral_speedup: float = 1.0) -> Answer:
+        """Answer, and let the recognised views drift to neutral (no teaching signal)."""
+        per = self._perceive(image, None)
+        for j, a in zip(per.neurons, per.vf, strict=True):
+            self.values.learn_sparse(int(j), float(a), target=None, neutral_speedup=neutral_speedup)
+        return self._decide(per, self.params.model)
+
+    # -- persistence -------------------------------------------------------------------
+    def save(self, path: str | Path) -> None:
+        """Write the brain to ``path`` (.npz, no pickle), atomically."""
+        n = self.saw.n_used
+        meta = {
+            "format": FORMAT,
+            "format_version": FORMAT_VERSION,
+            "labels": list(self.labels),
+            "params": self.params.to_dict(),
+            "n_neurons": n,
+            "n_learned": self.n_learned_,
+        }
+        arrays = {
+            "meta_json": np.frombuffer(json.dumps(meta).encode("utf-8"), dtype=np.uint8),
+            "saw_weights": self.saw.weights_[:n],
+            "saw_last_win": self.saw.last_win_[:n],
+            "value_weights": self.values.weights_[:n],
+            "theta_lx": self.theta_lx.weights_[:n],
+            "theta_ly": self.theta_ly.weights_[:n],
+        }
+        with atomic_open(path, "wb") as fh:
+            np.savez_compressed(fh, **arrays)
+
+    @classmethod
+    def load(cls, path: str | Path) -> Brain:
+        """Read a brain written by :meth:`save`; one-line BerensonError on any problem."""
+        p = Path(path)
+        if not p.exists():
+            raise BerensonError("no such brain file", path=p)
+        try:
+            raw = p.read_bytes()
+        except OSError as exc:
+            raise BerensonError(f"cannot read ({exc.strerror})", path=p) from None
+        try:
+            with np.load(io.BytesIO(raw), allow_pickle=False) as z:
+                arrays = {k: z[k] for k in z.files}
+        except ValueError as exc:
+            if "pickle" in str(exc).lower():
+                raise BerensonError("carries pickled objects; refusing to load it", path=p) from None
+            raise BerensonError(f"not a brain file ({exc})", path=p) from None
+        except (zipfile.BadZipFile, EOFError, OSError) as exc:
+            raise BerensonError(f"truncated or not a brain file ({exc})", path=p) from None
+        if "meta_json" not in arrays:
+            raise BerensonError("not a brain file (no metadata)", path=p)
+        try:
+            meta = json.loads(arrays["meta_json"].tobytes().decode("utf-8"))
+        except (UnicodeDecodeError, json.JSONDecodeError):
+            raise BerensonError("corrupt brain metadata", path=p) from None
+        if not isinstance(meta, dict) or meta.get("format") != FORMAT:
+            raise BerensonError("not a berenson brain file", path=p)
+        if meta.get("format_version") != FORMAT_VERSION:
+            raise BerensonError(
+                f"brain format version {meta.get('format_version')} is not supported "
+                f"(this berenson reads version {FORMAT_VERSION})",
+                path=p,
+            )
+        try:
+            params = BrainParams.from_dict(meta["params"])
+            brain = cls(params, meta["labels"])
+            n = int(meta["n_neurons"])
+            need = ("saw_weights", "saw_last_win", "value_weights", "theta_lx", "theta_ly")
+            missing = [k for k in need if k not in arrays]
+            if missing:
+                raise ValueError(f"missing arrays {missing}")
+            brain.saw.set_weights(arrays["saw_weights"])
+            brain.saw.last_win_[:n] = arrays["saw_last_win"]
+            brain.saw.step_ = int(arrays["saw_last_win"].max(initial=0))
+            for grp, key in ((brain.values, "value_weights"), (brain.theta_lx, "theta_lx"), (brain.theta_ly, "theta_ly")):
+                a = arrays[key]
+                if a.shape != (n, grp.weights_.shape[1]):
+                    raise ValueError(f"{key} has shape {a.shape}")
+                grp.weights_[:n] = a
+            if brain.saw.n_used != n:
+                raise ValueError("neuron count mismatch")
+            brain.n_learned_ = int(meta.get("n_learned", 0))
+        except (KeyError, TypeError, ValueError) as exc:
+            raise BerensonError(f"inconsistent brain file ({exc})", path=p) from None
+        return brain

@@ -1,0 +1,148 @@
+"""The where channel: pose by voting (MODEL.md section 4, RO-MAN seed eq. 5-16).
+
+Each recognised view ``t`` seen at position ``d_t`` (neuron index of its focus point) was
+learned at ``l_t = argmax(theta_L)`` (learned as if the object were centred). Its shifted
+position ``theta_S`` peaks at the displacement ``ds_t = Circ(d_t - l_t)``; the object's
+centre is the image centre moved by that displacement. This module builds the fields directly
+over object-centre positions ``c_t = Circ(ref + d_t - l_t)`` (``ref`` is the image-centre
+index), which is the seeds' ``PI`` re-indexed so that index means "pixel column".
+
+- position integration ``PI(x) = sum_t G(x - c_t)`` (circular Gaussian ``G`` of peak 1)
+- valence modulation ``PVI_e(x) = sum_t V_t(e) G(x - c_t)``
+- normalisation ``NPVI_e(x) = PVI_e(x) / (sum_t G(x - c_t) + A)``
+- competition ``C_e(x) = NPVI_e(x) - max_{a != e} NPVI_a(x)``
+- winner: the ``(e, x)`` of highest competition activity (NM), or of highest ``PVI`` (OM).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from berenson.neural.population_code import bump
+
+Model = Literal["nm", "om"]
+
+
+@dataclass(frozen=True)
+class WhereParams:
+    """Parameters of the where channel.
+
+    Parameters
+    ----------
+    m_x, m_y : int
+        Neurons across the image width (60: one per camera degree) and height (45: the
+        same pixels per neuron on a 240-pixel height).
+    sigma : float
+        Standard deviation of the position-integration Gaussian, in neurons.
+    normalisation_a : float
+        The constant A of the normalisation (in votes; a full vote has peak 1).
+    circular : bool
+        Wrap the fields around (the seeds' ``Circ``). False drops votes for centres off
+        the image instead (an option, not the seeds').
+    """
+
+    m_x: int = 60
+    m_y: int = 45
+    sigma: float = 2.0
+    normalisation_a: float = 10.0
+    circular: bool = True
+
+    def __post_init__(self) -> None:
+        if self.m_x < 2 or self.m_y < 2:
+            raise ValueError(f"m_x and m_y must be >= 2, got {self.m_x}, {self.m_y}")
+        if not self.sigma > 0:
+            raise ValueError(f"sigma must be > 0, got {self.sigma}")
+        if self.normalisation_a < 0:
+            raise ValueError(f"normalisation_a must be >= 0, got {self.normalisation_a}")
+
+
+@dataclass
+class WhereResult:
+    """Outcome of one competition over one axis (x or y)."""
+
+    pvi: np.ndarray  # (E, M) valence-modulated position integration
+    npvi: np.ndarray  # (E, M) normalised
+    competition: np.ndarray  # (E, M) NM: competition field; OM: pvi
+    label_index: int  # winning value (-1 when no vote)
+    position_index: int  # winning neuron (-1 when no vote)
+    activity: float  # competition activity at the winner
+
+
+def centre_index(
+    d: np.ndarray, learned: np.ndarray, m: int, *, circular: bool = True
+) -> np.ndarray:
+    """Object-centre index voted by each view: ``Circ(ref + d - learned)`` (``ref`` = centre).
+
+    ``d`` is the view's current (continuous) neuron index, ``learned`` the argmax of its
+    ``theta_L``. Without ``circular``, centres off the field are returned as NaN.
+    """
+    ref = (m - 1) / 2.0
+    c = ref + np.asarray(d, dtype=float) - np.asarray(learned, dtype=float)
+    if circular:
+        return np.mod(c, m)
+    return np.where((c >= -0.5) & (c <= m - 0.5), c, np.nan)
+
+
+def integrate(
+    centres: np.ndarray, values: np.ndarray, m: int, sigma: float, *, circular: bool = True
+) -> tuple[np.ndarray, np.ndarray]:
+    """``PVI (E, M)`` and ``sum_t G (M,)`` from the views' voted centres and values ``(k, E)``."""
+    c = np.asarray(centres, dtype=float)
+    v = np.asarray(values, dtype=float)
+    ok = ~np.isnan(c)
+    g = bump(c[ok], m, sigma, circular=circular)  # (k, M)
+    return v[ok].T @ g, g.sum(axis=0)
+
+
+def normalise(pvi: np.ndarray, support: np.ndarray, a: float) -> np.ndarray:
+    """``NPVI_e(x) = PVI_e(x) / (sum_t G_t(x) + A)``."""
+    denom = np.asarray(support, dtype=float) + a
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out = np.where(denom > 0, pvi / np.where(denom > 0, denom, 1.0), 0.0)
+    return out
+
+
+def compete(npvi: np.ndarray) -> np.ndarray:
+    """``C_e(x) = NPVI_e(x) - max_{a != e} NPVI_a(x)`` (with one value: ``NPVI`` itself)."""
+    f = np.asarray(npvi, dtype=float)
+    if f.shape[0] == 1:
+        return f.copy()
+    order = np.sort(f, axis=0)
+    best, second = order[-1], order[-2]
+    # for the row holding the max, the rival is the second best; for the others, the best
+    rival = np.where(f >= best[None, :], second[None, :], best[None, :])
+    # ties: two rows equal to the max each see the other as rival (C = 0), as required
+    return f - rival
+
+
+def decide(
+    centres: np.ndarray,
+    values: np.ndarray,
+    m: int,
+    params: WhereParams,
+    model: Model = "nm",
+) -> WhereResult:
+    """Run one axis of the where channel and pick the winner (see module doc)."""
+    n_values = np.asarray(values).shape[1] if np.ndim(values) == 2 else 0
+    pvi, support = integrate(centres, values, m, params.sigma, circular=params.circular)
+    if n_values == 0:
+        pvi = np.zeros((0, m))
+    npvi = normalise(pvi, support, params.normalisation_a)
+    field = compete(npvi) if model == "nm" else pvi
+    if field.size == 0 or not np.any(support > 0) or not np.any(pvi > 0):
+        return WhereResult(pvi, npvi, field, -1, -1, 0.0)
+    e, x = np.unravel_index(int(np.argmax(field)), field.shape)
+    return WhereResult(pvi, npvi, field, int(e), int(x), float(field[e, x]))
+
+
+def position_on_axis(
+    centres: np.ndarray, values: np.ndarray, label_index: int, m: int, params: WhereParams, model: Model
+) -> int:
+    """Winning neuron on an axis for a value already chosen (used for y given x's winner)."""
+    res = decide(centres, values, m, params, model)
+    if res.label_index < 0:
+        return -1
+    return int(np.argmax(res.competition[label_index]))

@@ -1,0 +1,165 @@
+"""The annotated-image CSV format: ``image,label,x,y`` (+ optional ``object``, ``day``...).
+
+``image`` is a path relative to the CSV; ``label`` the value to learn (any string); ``x``,
+``y`` the object's centre in pixels of that image (empty when learning means the image
+centre: the teacher centred the object). Extra columns are kept in ``Row.extra``.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from berenson.errors import BerensonError
+from berenson.io import read_image
+
+REQUIRED = ("image", "label", "x", "y")
+
+
+@dataclass(frozen=True)
+class Row:
+    """One annotated image."""
+
+    image: Path
+    label: str
+    x: float | None
+    y: float | None
+    object: str
+    line: int
+    extra: dict[str, str] = field(default_factory=dict)
+
+    @property
+    def centre(self) -> tuple[float, float] | None:
+        """(x, y) or None when not given."""
+        return None if self.x is None or self.y is None else (self.x, self.y)
+
+
+def read_annotations(csv_path: str | Path, *, require_centre: bool = False) -> list[Row]:
+    """Read and check an annotation CSV; BerensonError naming the file and line on problems.
+
+    Parameters
+    ----------
+    csv_path : path
+    require_centre : bool
+        Test sets need ``x`` and ``y`` on every row; learning sets may leave them empty.
+    """
+    p = Path(csv_path)
+    if not p.exists():
+        raise BerensonError("no such file", path=p)
+    if p.is_dir():
+        raise BerensonError("is a folder, not a CSV file", path=p)
+    try:
+        text = p.read_text(encoding="utf-8-sig")
+    except UnicodeDecodeError:
+        raise BerensonError("not a text CSV file (bad encoding)", path=p) from None
+    except OSError as exc:
+        raise BerensonError(f"cannot read ({exc.strerror})", path=p) from None
+    if not text.strip():
+        raise BerensonError("empty CSV file (expected a header image,label,x,y)", path=p)
+    try:
+        reader = csv.DictReader(text.splitlines())
+        header = [h.strip() for h in (reader.fieldnames or [])]
+    except csv.Error as exc:
+        raise BerensonError(f"malformed CSV ({exc})", path=p) from None
+    missing = [c for c in REQUIRED if c not in header]
+    if missing:
+        raise BerensonError(
+            f"malformed CSV header: missing column(s) {', '.join(missing)} "
+            f"(expected image,label,x,y[,object])",
+            path=p,
+        )
+    if len(set(header)) != len(header):
+        raise BerensonError("malformed CSV header: duplicate column names", path=p)
+    reader.fieldnames = header
+    rows: list[Row] = []
+    base = p.parent
+    try:
+        for i, rec in enumerate(reader, start=2):
+            if None in rec:
+                raise BerensonError(f"line {i}: more fields than header columns", path=p)
+            if all(not (v or "").strip() for v in rec.values()):
+                continue
+            if any(rec[c] is None for c in REQUIRED):
+                raise BerensonError(f"line {i}: fewer fields than header columns", path=p)
+            img = rec["image"].strip()
+            if not img:
+                raise BerensonError(f"line {i}: empty image path", path=p)
+            label = rec["label"].strip()
+            if not label:
+                raise BerensonError(f"line {i}: empty label", path=p)
+            x = _coord(rec["x"], "x", i, p)
+            y = _coord(rec["y"], "y", i, p)
+            if (x is None) != (y is None):
+                raise BerensonError(f"line {i}: give both x and y, or neither", path=p)
+            if require_centre and x is None:
+                raise BerensonError(f"line {i}: x and y are required in a test set", path=p)
+            obj = (rec.get("object") or "").strip() or label
+            extra = {k: (v or "").strip() for k, v in rec.items() if k not in (*REQUIRED, "object")}
+            rows.append(Row(base / img, label, x, y, obj, i, extra))
+    except csv.Error as exc:
+        raise BerensonError(f"malformed CSV ({exc})", path=p) from None
+    if not rows:
+        raise BerensonError("CSV has a header but no rows", path=p)
+    return rows
+
+
+def _coord(text: str | None, name: str, line: int, p: Path) -> float | None:
+    t = (text or "").strip()
+    if not t:
+        return None
+    try:
+        v = float(t)
+    except ValueError:
+        raise BerensonError(f"line {line}: {name}={t!r} is not a number", path=p) from None
+    if not math.isfinite(v) or v < 0:
+        raise BerensonError(f"line {line}: {name}={t} is out of range (must be >= 0)", path=p)
+    return v
+
+
+def load_row_image(row: Row, csv_path: str | Path) -> np.ndarray:
+    """Read a row's image (grayscale) and check its centre lies inside it."""
+    try:
+        img = read_image(row.image)
+    except BerensonError as exc:
+        raise BerensonError(f"line {row.line}: {exc}", path=csv_path) from None
+    h, w = img.shape[:2]
+    if row.x is not None and not (row.x < w and row.y is not None and row.y < h):
+        raise BerensonError(
+            f"line {row.line}: centre ({row.x:g}, {row.y:g}) is outside the {w}x{h} image "
+            f"{row.image.name}",
+            path=csv_path,
+        )
+    return img
+
+
+def iter_images(rows: list[Row], csv_path: str | Path) -> Iterator[tuple[Row, np.ndarray]]:
+    """Each row with its checked image."""
+    for row in rows:
+        yield row, load_row_image(row, csv_path)
+
+
+def check_labels(rows: list[Row], labels: tuple[str, ...], csv_path: str | Path) -> None:
+    """Every row's label must be one of ``labels`` (else a one-line error)."""
+    known = set(labels)
+    for row in rows:
+        if row.label not in known:
+            raise BerensonError(
+                f"line {row.line}: label {row.label!r} is out of range (known: {', '.join(labels)})",
+                path=csv_path,
+            )
+
+
+def infer_labels(rows: list[Row]) -> tuple[str, ...]:
+    """The value set for a learning CSV: the four emotional values if every label is one of
+    them, otherwise the labels found, in order of first appearance."""
+    from berenson.brain.brain import EMOTIONAL_VALUES
+
+    found = list(dict.fromkeys(r.label for r in rows))
+    if set(found) <= set(EMOTIONAL_VALUES):
+        return EMOTIONAL_VALUES
+    return tuple(found)

@@ -1,0 +1,195 @@
+"""Recognition evaluation: learn from one annotated set, test on another (seeds' protocol).
+
+Metrics per model: label accuracy, located accuracy (label right AND centre within
+``tolerance_px`` in the 320 x 240 frame), position error (mean, sd) over the images whose
+label is right, per object rates, and test speed.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from berenson._rng import RngLike, as_generator
+from berenson.brain import Brain, BrainParams
+from berenson.brain.where import Model
+from berenson.experiments.annotations import (
+    Row,
+    check_labels,
+    infer_labels,
+    load_row_image,
+    read_annotations,
+)
+from berenson.progress import track
+
+# The seeds' numbers (Paladyn 2018 section 5; RO-MAN 2017 section III-A, Table II).
+SEEDS = {
+    "label_accuracy": 892 / 1300,  # 68 %
+    "located_accuracy": 747 / 1300,  # 57 %
+    "chance": 0.25,
+    "nm_well_located_of_recognised": 696 / 870,  # 80 %
+    "om_well_located_of_recognised": 604 / 870,  # 69.4 %
+    "nm_position_error_mean_px": 25.0,
+    "om_position_error_mean_px": 29.83,  # text also says 34.5
+    "nm_position_error_sd_px": 37.4,
+    "om_position_error_sd_px": 46.4,
+}
+
+
+@dataclass
+class ImageResult:
+    """One test image's outcome for one model."""
+
+    image: str
+    object: str
+    truth_label: str
+    truth_xy: tuple[float, float]
+    label: str | None
+    xy: tuple[float, float] | None
+    error_px: float  # NaN when no position
+    label_ok: bool
+    located: bool
+
+
+@dataclass
+class Evaluation:
+    """Outcome of testing a brain on a set, for one or more models."""
+
+    results: dict[str, list[ImageResult]]
+    tolerance_px: float
+    test_images_per_s: float
+    examples: list[tuple[np.ndarray, Row, dict]] = field(default_factory=list)
+
+    def summary(self, model: str) -> dict:
+        """The JSON summary of one model (keys of the CLI contract)."""
+        res = self.results[model]
+        n = len(res)
+        label_ok = np.array([r.label_ok for r in res], dtype=bool)
+        located = np.array([r.located for r in res], dtype=bool)
+        err = np.array([r.error_px for r in res if r.label_ok], dtype=float)
+        per: dict[str, dict] = {}
+        for r in res:
+            d = per.setdefault(r.object, {"n": 0, "label": 0, "located": 0})
+            d["n"] += 1
+            d["label"] += int(r.label_ok)
+            d["located"] += int(r.located)
+        per_object = {
+            k: {"n": v["n"], "label": v["label"] / v["n"], "located": v["located"] / v["n"],
+                "label_count": v["label"], "located_count": v["located"]}
+            for k, v in per.items()
+        }  # fmt: skip
+        n_ok = int(label_ok.sum())
+        return {
+            "model": model,
+            "n": n,
+            "label_accuracy": float(label_ok.mean()) if n else 0.0,
+            "located_accuracy": float(located.mean()) if n else 0.0,
+            "label_count": n_ok,
+            "located_count": int(located.sum()),
+            "well_located_of_recognised": float(located.sum() / n_ok) if n_ok else 0.0,
+            "position_error_mean_px": float(np.mean(err)) if len(err) else None,
+            "position_error_sd_px": float(np.std(err, ddof=1)) if len(err) > 1 else None,
+            "tolerance_px": self.tolerance_px,
+            "per_object": per_object,
+            "test_images_per_s": self.test_images_per_s,
+        }
+
+
+def learn_brain(
+    rows: Sequence[Row],
+    csv_path: str | Path,
+    *,
+    params: BrainParams | None = None,
+    labels: Sequence[str] | None = None,
+    rng: RngLike = 0,
+    shuffle: bool = True,
+    progress: bool = True,
+) -> Brain:
+    """Learn a new brain from annotated rows (presentation order shuffled by ``rng``)."""
+    labs = tuple(labels) if labels else infer_labels(list(rows))
+    check_labels(list(rows), labs, csv_path)
+    brain = Brain(params, labs)
+    order = np.arange(len(rows))
+    if shuffle:
+        as_generator(rng).shuffle(order)
+    # read everything first: a bad image stops the run before anything is learned or written
+    images = [load_row_image(rows[i], csv_path) for i in track(order, "reading", enabled=progress)]
+    for i, img in zip(track(order, "learning", enabled=progress), images, strict=True):
+        r = rows[i]
+        brain.learn(img, r.label, r.centre)
+    return brain
+
+
+def evaluate(
+    brain: Brain,
+    rows: Sequence[Row],
+    csv_path: str | Path,
+    *,
+    models: Sequence[Model] = ("nm",),
+    tolerance_px: float = 30.0,
+    progress: bool = True,
+    n_examples: int = 0,
+) -> Evaluation:
+    """Test ``brain`` on annotated rows (all with a centre) for each model in ``models``."""
+    rows = list(rows)
+    check_labels(rows, brain.labels, csv_path)
+    for r in rows:
+        if r.centre is None:
+            raise ValueError(f"{csv_path}: line {r.line}: test rows need x and y")
+    images = [load_row_image(r, csv_path) for r in track(rows, "reading", enabled=progress)]
+    fp = brain.params.frontend
+    results: dict[str, list[ImageResult]] = {m: [] for m in models}
+    examples: list[tuple[np.ndarray, Row, dict]] = []
+    ex_idx = set(np.linspace(0, len(rows) - 1, n_examples).astype(int).tolist()) if n_examples else set()
+    t0 = time.perf_counter()
+    for k, (r, img) in enumerate(zip(track(rows, "testing", enabled=progress), images, strict=True)):
+        answers = brain.answer_models(img, models=models)
+        h, w = img.shape[:2]
+        sx, sy = fp.width_px / w, fp.height_px / h
+        assert r.x is not None and r.y is not None
+        tx, ty = r.x * sx, r.y * sy
+        for m, a in answers.items():
+            if a.position is None:
+                err = float("nan")
+            else:
+                err = float(np.hypot(a.position[0] - tx, a.position[1] - ty))
+            label_ok = a.label == r.label
+            results[m].append(
+                ImageResult(
+                    image=str(r.image), object=r.object, truth_label=r.label, truth_xy=(tx, ty),
+                    label=a.label, xy=a.position, error_px=err, label_ok=label_ok,
+                    located=bool(label_ok and err <= tolerance_px),
+                )
+            )  # fmt: skip
+        if k in ex_idx:
+            examples.append((img, r, answers))
+    dt = time.perf_counter() - t0
+    rate = len(rows) / dt if dt > 0 else float("inf")
+    return Evaluation(results, tolerance_px, rate, examples)
+
+
+def eval_sets(
+    learn_csv: str | Path,
+    test_csv: str | Path,
+    *,
+    params: BrainParams | None = None,
+    labels: Sequence[str] | None = None,
+    models: Sequence[Model] = ("nm", "om"),
+    tolerance_px: float = 30.0,
+    rng: RngLike = 0,
+    progress: bool = True,
+    n_examples: int = 0,
+) -> tuple[Brain, Evaluation]:
+    """Learn from ``learn_csv`` then test on ``test_csv`` (both read and checked first)."""
+    learn_rows = read_annotations(learn_csv)
+    test_rows = read_annotations(test_csv, require_centre=True)
+    labs = tuple(labels) if labels else infer_labels(learn_rows)
+    check_labels(test_rows, labs, test_csv)
+    brain = learn_brain(learn_rows, learn_csv, params=params, labels=labs, rng=rng, progress=progress)
+    ev = evaluate(brain, test_rows, test_csv, models=models, tolerance_px=tolerance_px,
+                  progress=progress, n_examples=n_examples)  # fmt: skip
+    return brain, ev

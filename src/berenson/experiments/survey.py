@@ -1,0 +1,219 @@
+"""The readability survey of the RO-MAN seed (Tables III and IV): two visitor groups answer
+Likert questions; per question the mean, SD, SEM, N of each group and a two-group p-value.
+
+Input: a CSV ``group,question,answer`` with answers 1-5 or Never, Rarely, Sometimes, Often,
+Always (any case); an empty answer is a missing answer. The seed's p-values are those of the
+two-tailed unpaired Student t-test (Q1 from Table III: p = 0.3301, as published).
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import os
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from berenson.errors import BerensonError
+
+SCALE = ("never", "rarely", "sometimes", "often", "always")
+TESTS = ("student", "welch", "mannwhitney")
+EXAMPLE = Path(__file__).resolve().parents[1] / "data" / "survey_table3_q1.csv"
+# Table IV of the seed, informed / naive (P1 = 17, P2 = 20 visitors).
+SEED_TABLE4 = {
+    "Q1": {"p_value": 0.3301, "mean": (3.7, 3.4), "sd": (1.0, 1.1), "n": (17, 20)},
+    "Q2": {"p_value": 0.722, "mean": (3.6, 3.5), "sd": (0.9, 1.1), "n": (16, 20)},
+    "Q3": {"p_value": 0.8902, "mean": (3.4, 3.5), "sd": (1.0, 1.3), "n": (17, 19)},
+    "Q4": {"p_value": 0.0076, "mean": (3.7, 2.4), "sd": (1.1, 1.6), "n": (17, 20)},
+    "Q5": {"p_value": 0.5947, "mean": (3.2, 3.0), "sd": (1.3, 1.3), "n": (17, 20)},
+}
+
+
+@dataclass(frozen=True)
+class SurveyParams:
+    """Which two-group test gives the p-value (``student``: the seed's)."""
+
+    test: str = "student"
+
+    def __post_init__(self) -> None:
+        if self.test not in TESTS:
+            raise ValueError(f"test must be one of {', '.join(TESTS)}, got {self.test!r}")
+
+
+@dataclass(frozen=True)
+class Answers:
+    """Per-answer Likert data: group names in order and, per question, each group's answers."""
+
+    groups: tuple[str, ...]
+    questions: dict[str, dict[str, np.ndarray]]
+    source: str = ""
+
+
+def parse_answer(text: str) -> int | None:
+    """1-5 from ``"3"`` or ``"Sometimes"``; None for an empty (missing) answer; ValueError
+    otherwise."""
+    t = text.strip().lower()
+    if not t:
+        return None
+    if t in SCALE:
+        return SCALE.index(t) + 1
+    try:
+        v = float(t)
+    except ValueError:
+        raise ValueError(f"answer {text!r} is not 1-5 or Never..Always") from None
+    if v != int(v) or not 1 <= v <= 5:
+        raise ValueError(f"answer {text!r} is not 1-5 or Never..Always")
+    return int(v)
+
+
+def read_answers(path: str | os.PathLike[str], *, groups: Sequence[str] | None = None) -> Answers:
+    """Read ``group,question,answer`` rows; exactly two groups (or the two named)."""
+    p = Path(path)
+    if not p.exists():
+        raise BerensonError("no such file", path=p)
+    try:
+        text = p.read_text(encoding="utf-8-sig")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise BerensonError(f"cannot read as UTF-8 CSV ({exc})", path=p) from None
+    reader = csv.DictReader(text.splitlines())
+    header = [h.strip().lower() for h in (reader.fieldnames or [])]
+    missing = [c for c in ("group", "question", "answer") if c not in header]
+    if missing:
+        raise BerensonError(
+            f"missing column(s) {', '.join(missing)} (header must be group,question,answer)", path=p
+        )
+    raw: dict[str, dict[str, list[int]]] = {}
+    order: list[str] = []
+    for line, row in enumerate(reader, start=2):
+        r = {(k or "").strip().lower(): (v or "").strip() for k, v in row.items() if k is not None}
+        if not any(r.values()):
+            continue
+        g, q = r["group"], r["question"]
+        if not g or not q:
+            raise BerensonError(f"line {line}: empty group or question", path=p)
+        try:
+            a = parse_answer(r["answer"])
+        except ValueError as exc:
+            raise BerensonError(f"line {line}: {exc}", path=p) from None
+        if g not in order:
+            order.append(g)
+        raw.setdefault(q, {}).setdefault(g, [])
+        if a is not None:
+            raw[q][g].append(a)
+    if not raw:
+        raise BerensonError("no answers", path=p)
+    if groups is not None:
+        groups = tuple(groups)
+        if len(groups) != 2:
+            raise BerensonError(f"give exactly two groups, got {len(groups)}", path=p)
+        unknown = [g for g in groups if g not in order]
+        if unknown:
+            raise BerensonError(
+                f"group {unknown[0]!r} not in the file (groups: {', '.join(order)})", path=p
+            )
+    else:
+        if len(order) != 2:
+            raise BerensonError(
+                f"needs exactly two groups, found {len(order)} ({', '.join(order)}); "
+                "choose two with --groups A,B",
+                path=p,
+            )
+        groups = tuple(order)
+    qs = {
+        q: {g: np.asarray(per.get(g, []), dtype=float) for g in groups}
+        for q, per in sorted(raw.items(), key=lambda kv: _question_key(kv[0]))
+    }
+    return Answers(groups, qs, str(p))
+
+
+def _question_key(q: str) -> tuple[int, str]:
+    digits = "".join(ch for ch in q if ch.isdigit())
+    return (int(digits) if digits else 10**9, q)
+
+
+def two_group_p(a: np.ndarray, b: np.ndarray, test: str = "student") -> float | None:
+    """Two-tailed p-value of the difference between two groups' answers (None if a group has
+    fewer than two answers). Student: pooled variance, df = na + nb - 2; Welch: separate
+    variances, Welch-Satterthwaite df; when both groups are constant, 1 if equal else 0."""
+    from scipy import stats
+
+    na, nb = len(a), len(b)
+    if na < 2 or nb < 2:
+        return None
+    if test == "mannwhitney":
+        if np.ptp(np.concatenate([a, b])) == 0:
+            return 1.0
+        return float(stats.mannwhitneyu(a, b, alternative="two-sided").pvalue)
+    va, vb = float(np.var(a, ddof=1)), float(np.var(b, ddof=1))
+    diff = float(np.mean(a) - np.mean(b))
+    if test == "student":
+        sp2 = ((na - 1) * va + (nb - 1) * vb) / (na + nb - 2)
+        se2, df = sp2 * (1 / na + 1 / nb), na + nb - 2.0
+    else:
+        se2 = va / na + vb / nb
+        df = se2**2 / ((va / na) ** 2 / (na - 1) + (vb / nb) ** 2 / (nb - 1)) if se2 > 0 else 1.0
+    if se2 <= 0:
+        return 1.0 if diff == 0 else 0.0
+    t = diff / math.sqrt(se2)
+    return float(min(1.0, 2.0 * stats.t.sf(abs(t), df)))
+
+
+def analyse_survey(answers: Answers, params: SurveyParams = SurveyParams()) -> dict[str, Any]:  # noqa: B008
+    """Table IV: per question, each group's mean, SD (ddof 1), SEM, N and the p-value."""
+    out: dict[str, Any] = {"groups": list(answers.groups), "test": params.test, "questions": {}}
+    for q, per in answers.questions.items():
+        stats_: dict[str, Any] = {"mean": {}, "sd": {}, "sem": {}, "n": {}}
+        for g in answers.groups:
+            v = per[g]
+            n = len(v)
+            sd = float(v.std(ddof=1)) if n > 1 else None
+            stats_["mean"][g] = float(v.mean()) if n else None
+            stats_["sd"][g] = sd
+            stats_["sem"][g] = sd / math.sqrt(n) if sd is not None else None
+            stats_["n"][g] = n
+        a, b = (per[g] for g in answers.groups)
+        out["questions"][q] = {"p_value": two_group_p(a, b, params.test), **stats_}
+    return out
+
+
+def table4_markdown(result: dict[str, Any], *, seed: bool = False) -> str:
+    """The table in the layout of the seed's Table IV (``A/B`` per cell)."""
+    g = result["groups"]
+    qs = list(result["questions"])
+    f1 = lambda v: "-" if v is None else f"{v:.1f}"  # noqa: E731
+    lines = ["| | " + " | ".join(qs) + " |", "|---|" + "---|" * len(qs)]
+    lines.append(
+        "| p-value | "
+        + " | ".join(
+            "-"
+            if result["questions"][q]["p_value"] is None
+            else f"{result['questions'][q]['p_value']:.4f}"
+            for q in qs
+        )
+        + " |"
+    )
+    lines.append("| groups | " + " | ".join(f"{g[0]}/{g[1]}" for _ in qs) + " |")
+    for key, name in (("mean", "Mean"), ("sd", "SD"), ("sem", "SEM"), ("n", "N")):
+        cells = []
+        for q in qs:
+            d = result["questions"][q][key]
+            cells.append("/".join(str(d[x]) if key == "n" else f1(d[x]) for x in g))
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    text = "\n".join(lines) + "\n"
+    if seed:
+        shown = [q for q in qs if q in SEED_TABLE4]
+        if shown:
+            text += (
+                "\nSeed (RO-MAN Table IV, informed/naive): "
+                + "; ".join(
+                    f"{q} p = {SEED_TABLE4[q]['p_value']}, mean {SEED_TABLE4[q]['mean'][0]}/"
+                    f"{SEED_TABLE4[q]['mean'][1]}, N {SEED_TABLE4[q]['n'][0]}/{SEED_TABLE4[q]['n'][1]}"
+                    for q in shown
+                )
+                + "\n"
+            )
+    return text

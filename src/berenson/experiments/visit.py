@@ -1,0 +1,403 @@
+"""Berenson visits the museum: teaching phase, then the closed-loop visit (MODEL sections 5, 6).
+
+Teaching: for each artwork a visitor gives a judgement; the robot is centred on the artwork
+(as the mediator's joystick does) from a few distances and side offsets, and the brain learns
+each view with that value (learning-mode vigilance). Visiting: the robot walks alone: camera
+-> brain (test-mode vigilance, 15 Hz) -> appreciation input and feeling; range sensors,
+compass and odometry -> the heading field's other behaviours (10 Hz motor loop); the head
+shows the integrated feeling, sent to the SSC-32 when one is plugged in.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from dataclasses import field as dc_field
+from typing import Any
+
+import numpy as np
+
+from berenson._rng import RngLike, as_generator, child_generators
+from berenson.body.head import EXPRESSIONS, Head, HeadParams
+from berenson.body.robot import Pose
+from berenson.body.ssc32 import HeadOutput
+from berenson.motor.controller import HabituationParams, MotorController, MotorParams
+
+LABELS = ("positive", "negative", "neutral", "surprise")
+
+
+@dataclass(frozen=True)
+class VisitParams:
+    """The teaching and visiting phases and what is measured.
+
+    Attributes
+    ----------
+    visit_s : simulated duration of the visiting phase.
+    vision_hz : camera frames processed per second (seeds: 15-20).
+    teach_distances_m, teach_offsets_m : where the robot is centred on each artwork to learn.
+    near_m : "near an artwork" for the approach ratio (issue: 2 m).
+    fill_fraction : an artwork "fills the view" above this share of the frame.
+    sample_hz : rate of the ground-truth samples behind the metrics.
+    snapshots : camera snapshots kept for the report.
+    neutral_views : views with no artwork (walls, floor, benches) the operator teaches as
+        neutral (MODEL section 3: "the operator can speed the neutral association up").
+    habituation : stop in front of liked artworks for a while (the seeds' future work).
+    """
+
+    visit_s: float = 180.0
+    vision_hz: float = 15.0
+    teach_distances_m: tuple[float, ...] = (1.5, 2.25, 3.0)
+    teach_offsets_m: tuple[float, ...] = (-0.4, 0.0, 0.4)
+    near_m: float = 2.0
+    fill_fraction: float = 0.2
+    sample_hz: float = 5.0
+    snapshots: int = 6
+    neutral_views: int = 16
+    motor: MotorParams = dc_field(default_factory=MotorParams)
+    head: HeadParams = dc_field(default_factory=HeadParams)
+    habituation: bool = False
+
+    def __post_init__(self) -> None:
+        for name in ("visit_s", "vision_hz", "near_m", "sample_hz"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v > 0):
+                raise ValueError(f"{name} must be > 0")
+        if not 0 < self.fill_fraction < 1:
+            raise ValueError("fill_fraction must be in (0, 1)")
+        if not self.teach_distances_m or any(d <= 0.5 for d in self.teach_distances_m):
+            raise ValueError("teach_distances_m must be non-empty, each > 0.5 m")
+        if self.neutral_views < 0:
+            raise ValueError("neutral_views must be >= 0")
+        if self.snapshots < 0:
+            raise ValueError("snapshots must be >= 0")
+
+    def motor_params(self) -> MotorParams:
+        """Motor parameters with the habituation switch applied."""
+        from dataclasses import replace
+
+        if self.habituation == self.motor.habituation.enabled:
+            return self.motor
+        return replace(self.motor, habituation=HabituationParams(enabled=self.habituation))
+
+
+@dataclass
+class VisitResult:
+    """Everything a visit produced (metrics in ``summary``; arrays for the report)."""
+
+    summary: dict[str, Any]
+    taught: dict[str, str]
+    learned: dict[str, str]
+    trajectory: np.ndarray
+    timeline: dict[str, np.ndarray]
+    snapshots: list[dict[str, Any]]
+    museum: Any
+
+
+# --------------------------------------------------------------------------------- teaching
+
+
+def teaching_judgements(museum: Any, rng: RngLike = None) -> dict[str, str]:
+    """One visitor's judgement (positive / negative) of every artwork of the museum."""
+    from berenson.world.visitors import draw_taste, make_visitors
+
+    g = as_generator(rng)
+    taste = draw_taste(museum, g)
+    visitors = make_visitors(museum, len(museum.artworks), g, taste=taste, prefix="teacher")
+    return {a.id: v.judge(a.id) for a, v in zip(museum.artworks, visitors, strict=True)}
+
+
+def _teaching_poses(museum: Any, artwork: Any, params: VisitParams) -> list[Pose]:
+    """Poses in front of ``artwork``, each turned so the artwork is centred (the joystick)."""
+    side = np.array([-artwork.normal[1], artwork.normal[0]])
+    poses = []
+    for d in params.teach_distances_m:
+        for off in params.teach_offsets_m:
+            p = artwork.centre_xy + d * artwork.normal + off * side
+            c = artwork.centre_xy - p
+            pose = Pose(float(p[0]), float(p[1]), math.atan2(c[1], c[0]))
+            try:
+                museum.check_pose(pose)
+            except Exception:  # noqa: BLE001 - a pose inside a wall is just skipped
+                continue
+            poses.append(pose)
+    return poses
+
+
+def teach(
+    brain: Any, museum: Any, judgements: dict[str, str], params: VisitParams, rng: RngLike = None
+) -> int:
+    """Learn every judged artwork from its teaching poses; return the number of views learned."""
+    from berenson.world.camera import get_camera
+    from berenson.world.sim import SimParams
+
+    g = as_generator(rng)
+    cam = get_camera(museum, SimParams().camera)
+    n = 0
+    for a in museum.artworks:
+        if a.id not in judgements:
+            continue
+        for pose in _teaching_poses(museum, a, params):
+            frame = cam.frame(pose, rng=g)
+            truth = [t for t in frame.truth if t.artwork_id == a.id]
+            centre = truth[0].centre_px if truth else None
+            brain.learn(frame.image, judgements[a.id], centre=centre)
+            n += 1
+    route = np.asarray(museum.route, dtype=float).reshape(-1, 2)
+    tries = 0
+    taught_neutral = 0
+    while (
+        taught_neutral < params.neutral_views and len(route) and tries < 20 * params.neutral_views
+    ):
+        tries += 1
+        x, y = route[int(g.integers(len(route)))] + g.normal(0.0, 0.5, 2)
+        pose = Pose(float(x), float(y), float(g.uniform(-math.pi, math.pi)))
+        try:
+            museum.check_pose(pose)
+        except Exception:  # noqa: BLE001
+            continue
+        frame = cam.frame(pose, rng=g)
+        if any(t.fraction_of_view > 0.002 for t in frame.truth):
+            continue
+        brain.learn(frame.image, "neutral")
+        taught_neutral += 1
+        n += 1
+    return n
+
+
+def learned_values(brain: Any, museum: Any, rng: RngLike = None) -> dict[str, str]:
+    """What the robot answers for each artwork seen centred from 2 m (the map's colours)."""
+    from berenson.world.camera import get_camera
+    from berenson.world.sim import SimParams
+
+    g = as_generator(rng)
+    cam = get_camera(museum, SimParams().camera)
+    out = {}
+    for a in museum.artworks:
+        pose = a.viewing_pose(2.0)
+        try:
+            museum.check_pose(pose)
+        except Exception:  # noqa: BLE001
+            pose = a.viewing_pose(2.5)
+        ans = brain.answer(cam.render(pose, rng=g))
+        out[a.id] = ans.label or "neutral"
+    return out
+
+
+# --------------------------------------------------------------------------------- geometry
+
+
+def _facing_near(museum: Any, pose: Pose, near_m: float, fov_deg: float = 60.0) -> list[str]:
+    """Artworks within ``near_m`` whose centre is in the camera's field of view, seen from the front."""
+    out = []
+    for a in museum.artworks:
+        d = a.centre_xy - np.array([pose.x_m, pose.y_m])
+        dist = float(np.hypot(*d))
+        if dist > near_m:
+            continue
+        if float(np.dot(-d, a.normal)) <= 0:  # behind the artwork's face
+            continue
+        bearing = math.atan2(d[1], d[0]) - pose.theta_rad
+        bearing = (bearing + math.pi) % (2 * math.pi) - math.pi
+        if abs(bearing) <= math.radians(fov_deg / 2):
+            out.append(a.id)
+    return out
+
+
+# --------------------------------------------------------------------------------- visit
+
+
+def run_visit(
+    params: VisitParams = VisitParams(),
+    *,
+    museum: Any = None,
+    rng: RngLike = 0,
+    head_port: str | None = None,
+    warn: Callable[[str], None] | None = None,
+    progress: Callable[[float], None] | None = None,
+    start: Pose | None = None,
+    judgements: dict[str, str] | None = None,
+) -> VisitResult:
+    """Teach, then visit; return the metrics and the records for the report.
+
+    ``rng`` seeds everything (same seed, same visit). ``head_port`` names an SSC-32 serial
+    port; when it is missing or lost, ``warn`` gets one line and the simulated head goes on.
+    ``progress`` is called with the simulated time now and then. ``start`` overrides the
+    museum's start pose; ``judgements`` (artwork id -> value) replaces the visitors' ones.
+    """
+    from berenson.brain import Brain, BrainParams
+    from berenson.world.museum import default_museum
+    from berenson.world.sim import SimRobot
+
+    t_wall = time.perf_counter()
+    g_museum, g_judge, g_teach, g_robot, g_motor, g_learned = child_generators(rng, 6)
+    if museum is None:
+        museum = default_museum()
+    if not museum.artworks:
+        from berenson.errors import BerensonError
+
+        raise BerensonError("the museum has no artworks to teach", path=museum.source or None)
+    if judgements is None:
+        judgements = teaching_judgements(museum, g_judge)
+    brain = Brain(BrainParams(model="nm"), labels=LABELS)
+    n_views = teach(brain, museum, judgements, params, g_teach)
+    learned = learned_values(brain, museum, g_learned)
+    t_teach = time.perf_counter() - t_wall
+
+    robot = SimRobot(museum, start, rng=g_robot)
+    motor_p = params.motor_params()
+    ctrl = MotorController(motor_p, route=museum.route, rng=g_motor)
+    head = Head(params.head, labels=LABELS)
+    out = HeadOutput(head_port, warn=warn, min_us=params.head.min_us, max_us=params.head.max_us)
+    out.move(0.0, head.servo_command(), time_ms=int(params.head.transition_s * 1000))
+    robot.set_expression(head.expression, head.servo_command())
+
+    cpu0 = time.process_time()
+    dt_m = motor_p.dt_s
+    dt_v = 1.0 / params.vision_hz
+    dt_s = 1.0 / params.sample_hz
+    next_m = next_v = next_s = 0.0
+    last_v = 0.0
+    t = 0.0
+    snap_times = (
+        list(np.linspace(params.visit_s * 0.1, params.visit_s * 0.95, params.snapshots))
+        if params.snapshots
+        else []
+    )
+    tl: dict[str, list] = {
+        k: []
+        for k in (
+            "t_s",
+            "expression",
+            "phase",
+            "linear_m_s",
+            "angular_rad_s",
+            "heading_rad",
+            "activity",
+            "habituating",
+        )
+    }
+    near_s = {a.id: 0.0 for a in museum.artworks}
+    agree = fill_frames = 0
+    snapshots: list[dict[str, Any]] = []
+    eps = 1e-9
+    n_vision = 0
+    while t < params.visit_s - eps:
+        if next_v <= t + eps:
+            img = robot.read_camera()
+            ans = brain.answer(img)
+            n_vision += 1
+            heading = robot.read_compass()
+            dtv = t - last_v if t > 0 else dt_v
+            last_v = t
+            if ans.label is not None and ans.position is not None:
+                strength = float(ans.feeling[ans.label_index])
+                ctrl.observe(heading, ans.position[0], ans.label, strength, dtv)
+            else:
+                ctrl.appreciation.decay(dtv)
+            if head.update(ans.feeling if ans.label is not None else None, dtv):
+                out.move(t, head.servo_command(), time_ms=int(params.head.transition_s * 1000))
+                robot.set_expression(head.expression, head.servo_command())
+            if snap_times and t >= snap_times[0]:
+                snap_times.pop(0)
+                snapshots.append(_snapshot(t, img, ans, head, robot))
+            next_v += dt_v
+        if next_m <= t + eps:
+            odo = robot.read_odometry()
+            res = ctrl.step(
+                heading_rad=robot.read_compass(), x_m=odo.x_m, y_m=odo.y_m, scan=robot.read_ranges()
+            )
+            robot.command(res.linear_m_s, res.angular_rad_s)
+            tl["t_s"].append(t)
+            tl["expression"].append(EXPRESSIONS.index(head.expression))
+            tl["phase"].append(res.phase)
+            tl["linear_m_s"].append(res.linear_m_s)
+            tl["angular_rad_s"].append(res.angular_rad_s)
+            tl["heading_rad"].append(robot.pose.theta_rad)
+            tl["activity"].append(
+                res.activity.reshape(-1, 5).mean(axis=1)
+                if res.activity.size % 5 == 0
+                else res.activity
+            )
+            tl["habituating"].append(res.habituating)
+            next_m += dt_m
+        if next_s <= t + eps:
+            facing = _facing_near(museum, robot.pose, params.near_m)
+            for aid in facing:
+                near_s[aid] += dt_s
+            # Ground truth is costly: ask only when something may fill the view.
+            if _facing_near(museum, robot.pose, 4.0):
+                truth = robot.ground_truth()
+                if (
+                    truth
+                    and truth[0].fraction_of_view >= params.fill_fraction
+                    and truth[0].artwork_id in judgements
+                ):
+                    fill_frames += 1
+                    agree += head.value == judgements[truth[0].artwork_id]
+            next_s += dt_s
+            if progress is not None:
+                progress(t)
+        t_next = min(next_v, next_m, next_s, params.visit_s)
+        robot.step(max(t_next - t, eps))
+        t = t_next
+    out.close()
+    visit_cpu = time.process_time() - cpu0
+    wall = time.perf_counter() - t_wall
+    liked = sum(near_s[a] for a, v in judgements.items() if v == "positive")
+    disliked = sum(near_s[a] for a, v in judgements.items() if v == "negative")
+    traj = robot.trajectory
+    distance = float(np.hypot(*np.diff(traj[:, :2], axis=0).T).sum()) if len(traj) > 1 else 0.0
+    summary: dict[str, Any] = {
+        "approach_ratio": (liked + 1.0) / (disliked + 1.0),
+        "time_near_liked_s": liked,
+        "time_near_disliked_s": disliked,
+        "expression_agreement": agree / fill_frames if fill_frames else None,
+        "agreement_frames": fill_frames,
+        "collisions": int(robot.collisions),
+        "distance_m": distance,
+        "time_near_s": near_s,
+        "visit_s": params.visit_s,
+        "near_m": params.near_m,
+        "fill_fraction": params.fill_fraction,
+        "vision_hz": params.vision_hz,
+        "vision_frames": n_vision,
+        "habituation": params.habituation,
+        "habituation_stops": ctrl.stops,
+        "taught_views": n_views,
+        "taught": judgements,
+        "learned": learned,
+        "learned_agrees_with_taught": float(
+            np.mean([learned[a] == v for a, v in judgements.items()])
+        ),
+        "expressions_shown": {
+            e: int(np.sum(np.array(tl["expression"]) == i)) for i, e in enumerate(EXPRESSIONS)
+        },
+        "head": "simulated" if out.simulated else f"SSC-32 on {head_port}",
+        "head_messages": out.messages,
+        "teaching_wall_s": t_teach,
+        "wall_s": wall,
+        "realtime_factor": params.visit_s / max(wall - t_teach, 1e-9),
+        "visit_cpu_s": visit_cpu,
+        "realtime_factor_cpu": params.visit_s / max(visit_cpu, 1e-9),
+    }
+    timeline = {
+        k: (np.array(v) if k != "activity" else np.array(v, dtype=np.float32))
+        for k, v in tl.items()
+    }
+    return VisitResult(summary, judgements, learned, traj, timeline, snapshots, museum)
+
+
+def _snapshot(t: float, img: np.ndarray, ans: Any, head: Head, robot: Any) -> dict[str, Any]:
+    return {
+        "t_s": float(t),
+        "image": img.copy(),
+        "points": np.asarray(ans.points, dtype=float).copy(),
+        "point_labels": [LABELS[i] if i >= 0 else None for i in np.asarray(ans.point_labels)],
+        "winner": ans.position,
+        "label": ans.label,
+        "expression": head.expression,
+        "face_us": dict(head.dof_positions()),
+        "pose": robot.pose,
+    }

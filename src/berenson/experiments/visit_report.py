@@ -1,0 +1,209 @@
+"""The museum-visit report: map, timeline, snapshots (PNG), summary.json and index.html."""
+
+from __future__ import annotations
+
+import html
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from berenson.body.head import EXPRESSIONS
+from berenson.experiments.visit import VisitResult
+from berenson.io import write_image, write_json, write_text
+
+#: Value colours (RGB): red positive, blue negative, yellow neutral, pink surprise.
+VALUE_RGB = {
+    "positive": (220, 30, 30),
+    "negative": (30, 60, 220),
+    "neutral": (230, 200, 0),
+    "surprise": (240, 100, 200),
+}
+EXPRESSION_VALUE = {
+    "joy": "positive",
+    "sadness": "negative",
+    "neutral": "neutral",
+    "surprise": "surprise",
+}
+
+
+def _map_image(result: VisitResult) -> np.ndarray:
+    import cv2
+
+    from berenson.world.render import draw_map
+
+    museum = result.museum
+    px = 20.0
+    img = np.ascontiguousarray(
+        draw_map(museum, trajectory=result.trajectory, labels=True, route=True, px_per_m=px)
+    )
+    lo = museum.outline.min(axis=0)
+    H = img.shape[0]
+    margin = 20
+
+    def to_px(xy: np.ndarray) -> tuple[int, int]:
+        return int(margin + (xy[0] - lo[0]) * px), int(H - margin - (xy[1] - lo[1]) * px)
+
+    for a in museum.artworks:
+        col = VALUE_RGB.get(result.learned.get(a.id, "neutral"), VALUE_RGB["neutral"])
+        cv2.line(img, to_px(a.face[:2]), to_px(a.face[2:]), col, 7, cv2.LINE_AA)
+        taught = result.taught.get(a.id)
+        if taught:
+            c = a.centre_xy + 0.35 * a.normal
+            cv2.circle(img, to_px(c), 5, VALUE_RGB[taught], -1, cv2.LINE_AA)
+    if len(result.trajectory):
+        cv2.circle(img, to_px(result.trajectory[0, :2]), 6, (0, 160, 0), -1, cv2.LINE_AA)
+        cv2.circle(img, to_px(result.trajectory[-1, :2]), 6, (0, 0, 0), 2, cv2.LINE_AA)
+    return img
+
+
+def _timeline_png(result: VisitResult, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import ListedColormap
+
+    tl = result.timeline
+    t = tl["t_s"]
+    fig, axes = plt.subplots(
+        3, 1, figsize=(10, 6.5), sharex=True, gridspec_kw={"height_ratios": [1, 3, 1.2]}
+    )
+    cols = [np.array(VALUE_RGB[EXPRESSION_VALUE[e]]) / 255 for e in EXPRESSIONS]
+    ex = np.asarray(tl["expression"])[None, :]
+    if t.size:
+        axes[0].imshow(
+            ex,
+            aspect="auto",
+            cmap=ListedColormap(cols),
+            vmin=-0.5,
+            vmax=3.5,
+            extent=(t[0], t[-1] + 0.1, 0, 1),
+        )
+    axes[0].set_yticks([])
+    axes[0].set_title(
+        "face: joy (red), sadness (blue), neutral (yellow), surprise (pink)", fontsize=9
+    )
+    act = np.asarray(tl["activity"])
+    if act.size:
+        axes[1].imshow(
+            act.T,
+            aspect="auto",
+            origin="lower",
+            cmap="magma",
+            extent=(t[0], t[-1] + 0.1, -180, 180),
+        )
+        axes[1].plot(
+            t,
+            np.degrees(tl["heading_rad"]),
+            ".",
+            color="cyan",
+            markersize=1.5,
+            label="robot heading",
+        )
+        axes[1].legend(loc="upper right", fontsize=7)
+    axes[1].set_ylabel("field heading (deg)")
+    axes[1].set_title("heading-field activity g(u)", fontsize=9)
+    axes[2].plot(t, tl["linear_m_s"], label="linear m/s")
+    axes[2].plot(t, tl["angular_rad_s"], label="angular rad/s")
+    route = np.asarray(tl["phase"]) == "route"
+    axes[2].fill_between(t, -1, 1, where=route, color="0.85", step="post", label="route phase")
+    axes[2].set_ylim(-1.05, 1.05)
+    axes[2].legend(loc="upper right", fontsize=7, ncol=3)
+    axes[2].set_xlabel("simulated time (s)")
+    fig.tight_layout()
+    from berenson.io import atomic_open
+
+    with atomic_open(path, "wb") as fh:
+        fig.savefig(fh, format="png", dpi=90)
+    plt.close(fig)
+
+
+def _snapshot_image(snap: dict[str, Any]) -> np.ndarray:
+    import cv2
+
+    from berenson.body.face import draw_face
+
+    img = cv2.cvtColor(snap["image"], cv2.COLOR_GRAY2RGB)
+    for (x, y), lab in zip(snap["points"], snap["point_labels"], strict=False):
+        col = VALUE_RGB.get(lab or "", (160, 160, 160))
+        cv2.circle(img, (int(x), int(y)), 6, col, 2, cv2.LINE_AA)
+    if snap["winner"] is not None:
+        x, y = snap["winner"]
+        col = VALUE_RGB.get(snap["label"] or "", (255, 255, 255))
+        cv2.drawMarker(img, (int(x), int(y)), col, cv2.MARKER_CROSS, 22, 3)
+    face = draw_face(snap["face_us"], size_px=img.shape[0])
+    return np.concatenate([img, face], axis=1)
+
+
+def write_report(result: VisitResult, out_dir: str | Path) -> dict[str, Path]:
+    """Write summary.json, map.png, timeline.png, snapshot_*.png and index.html under ``out_dir``."""
+    out = Path(out_dir)
+    files = {
+        "summary": out / "summary.json",
+        "map": out / "map.png",
+        "timeline": out / "timeline.png",
+    }
+    write_json(files["summary"], result.summary)
+    write_image(files["map"], np.ascontiguousarray(_map_image(result)[..., ::-1]))
+    _timeline_png(result, files["timeline"])
+    snaps = []
+    for k, s in enumerate(result.snapshots):
+        p = out / f"snapshot_{k}.png"
+        write_image(p, np.ascontiguousarray(_snapshot_image(s)[..., ::-1]))
+        snaps.append((p.name, s))
+    from berenson.body.face import draw_face
+    from berenson.body.head import DOFS, pose_us
+
+    faces = [draw_face(dict(zip(DOFS, pose_us(e), strict=True)), size_px=120) for e in EXPRESSIONS]
+    files["faces"] = out / "faces.png"
+    write_image(files["faces"], np.ascontiguousarray(np.concatenate(faces, axis=1)[..., ::-1]))
+    files["html"] = out / "index.html"
+    write_text(files["html"], _html(result, snaps))
+    return files
+
+
+def _fmt(v: Any) -> str:
+    if isinstance(v, float):
+        return "n/a" if math.isnan(v) else f"{v:.3g}"
+    return html.escape(str(v))
+
+
+def _html(result: VisitResult, snaps: list[tuple[str, dict[str, Any]]]) -> str:
+    s = result.summary
+    keys = ["approach_ratio", "time_near_liked_s", "time_near_disliked_s", "expression_agreement", "agreement_frames",
+            "collisions", "distance_m", "visit_s", "habituation", "habituation_stops", "learned_agrees_with_taught",
+            "head", "realtime_factor"]  # fmt: skip
+    rows = "".join(f"<tr><th>{k}</th><td>{_fmt(s.get(k))}</td></tr>" for k in keys)
+    near = "".join(
+        f"<tr><td>{html.escape(a)}</td><td style='color:rgb{VALUE_RGB[result.taught.get(a, 'neutral')]}'>"
+        f"{html.escape(result.taught.get(a, '-'))}</td><td style='color:rgb{VALUE_RGB[result.learned.get(a, 'neutral')]}'>"
+        f"{html.escape(result.learned.get(a, '-'))}</td><td>{v:.1f}</td></tr>"
+        for a, v in sorted(s["time_near_s"].items(), key=lambda kv: -kv[1])
+    )
+    shots = "".join(
+        f"<figure><img src='{n}'><figcaption>t = {sn['t_s']:.1f} s, winner {html.escape(str(sn['label']))}, "
+        f"face {html.escape(sn['expression'])}</figcaption></figure>"
+        for n, sn in snaps
+    )
+    msgs = "".join(f"<li>{html.escape(m)}</li>" for m in s.get("head_messages", []))
+    return f"""<!doctype html><html><head><meta charset="utf-8"><title>Berenson visits the museum</title>
+<style>body{{font-family:sans-serif;max-width:1100px;margin:auto}} table{{border-collapse:collapse}}
+td,th{{border:1px solid #ccc;padding:2px 8px;text-align:left}} figure{{display:inline-block;margin:6px}}
+img{{max-width:100%}}</style></head><body>
+<h1>Berenson visits the museum</h1>
+<p>Teaching phase: a visitor judged every artwork; the robot was centred on it and learned
+{s["taught_views"]} views. Visiting phase: {s["visit_s"]:.0f} simulated seconds alone.</p>
+<h2>Summary</h2><table>{rows}</table>{"<ul>" + msgs + "</ul>" if msgs else ""}
+<h2>Trajectory</h2><p>Artworks coloured by the value the robot learned (red positive, blue
+negative, yellow neutral, pink surprise); the dot in front of each is the taught value.
+Green: start; black ring: end.</p><img src="map.png">
+<h2>Timeline</h2><img src="timeline.png">
+<p>The head's four expressions (joy, sadness, neutral, surprise), drawn from their servo poses:</p>
+<img src="faces.png">
+<h2>Camera snapshots</h2><p>Focus points in the colour of their value; cross: the winner.</p>{shots}
+<h2>Time near each artwork (within {s.get("near_m", 2.0)} m, facing it)</h2>
+<table><tr><th>artwork</th><th>taught</th><th>learned</th><th>seconds</th></tr>{near}</table>
+<p>Raw numbers: <a href="summary.json">summary.json</a>.</p></body></html>
+"""

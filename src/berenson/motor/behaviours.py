@@ -1,0 +1,330 @@
+"""Behaviours feeding the heading field (MODEL section 5, RO-MAN Fig. 5).
+
+Each behaviour turns what it senses into an input over world headings (one value per field
+neuron): artwork appreciation (toward a positive winner, away from a negative one), route
+following (compass heading to the next waypoint), random exploration, obstacle repulsion
+(infrared, ultrasonic and laser at their angles), the joystick, and the switch that
+alternately inhibits route following and appreciation.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from berenson._rng import RngLike, as_generator
+from berenson.body.robot import RangeScan
+from berenson.neural.field import gaussian_bump, wrap_rad
+
+#: Horizontal field of view of the eye camera (degrees) and the frame width (pixels).
+CAMERA_FOV_DEG = 60.0
+FRAME_WIDTH_PX = 320
+
+
+def camera_angle_rad(
+    x_px: float, *, width_px: int = FRAME_WIDTH_PX, fov_deg: float = CAMERA_FOV_DEG
+) -> float:
+    """Heading offset of image column ``x_px``: right of centre = clockwise = negative."""
+    return -math.radians((x_px / width_px - 0.5) * fov_deg)
+
+
+@dataclass(frozen=True)
+class BehaviourParams:
+    """Strengths and widths of the behaviour inputs (field input units; peak 1 = a full target).
+
+    Attributes
+    ----------
+    input_sigma_deg : width of every attractive input bump.
+    appreciation_gain : input amplitude per unit of the winner's feeling share (negative winners
+        repel with it too); appreciation_max caps it.
+    appreciation_trace_tau_s : leaky memory of the last vision answers (vision 15 Hz, motor 10 Hz).
+    repulsion_sigma_deg : width of the negative bump put at a disliked artwork's direction.
+    route_gain : amplitude at the compass heading of the next waypoint.
+    waypoint_radius_m : a waypoint counts as reached within this distance.
+    exploration_gain, exploration_tau_s, exploration_sd_deg : strength of the wandering heading,
+        and the time constant and spread (deg/s) of its random turning speed.
+    obstacle_gain, obstacle_sigma_deg : repulsion at an obstacle's heading, times its activity.
+    obstacle_range_m, obstacle_stop_m : activity is 0 beyond range, 1 at the stop distance.
+    joystick_gain : amplitude at the joystick heading.
+    """
+
+    input_sigma_deg: float = 15.0
+    appreciation_gain: float = 2.0
+    appreciation_max: float = 1.4
+    appreciation_trace_tau_s: float = 0.5
+    repulsion_sigma_deg: float = 30.0
+    route_gain: float = 0.9
+    waypoint_radius_m: float = 1.2
+    exploration_gain: float = 0.8
+    exploration_tau_s: float = 3.0
+    exploration_sd_deg: float = 15.0
+    obstacle_gain: float = 1.5
+    obstacle_sigma_deg: float = 15.0
+    obstacle_range_m: float = 1.0
+    obstacle_stop_m: float = 0.15
+    joystick_gain: float = 1.0
+
+    def __post_init__(self) -> None:
+        for name in (
+            "input_sigma_deg", "appreciation_trace_tau_s", "repulsion_sigma_deg",
+            "waypoint_radius_m", "exploration_tau_s", "obstacle_sigma_deg", "obstacle_range_m",
+        ):  # fmt: skip
+            if not getattr(self, name) > 0:
+                raise ValueError(f"{name} must be > 0")
+        for name in ("appreciation_gain", "appreciation_max", "route_gain", "exploration_gain", "obstacle_gain", "joystick_gain", "exploration_sd_deg", "obstacle_stop_m"):  # fmt: skip
+            if getattr(self, name) < 0:
+                raise ValueError(f"{name} must be >= 0")
+        if self.obstacle_stop_m >= self.obstacle_range_m:
+            raise ValueError("obstacle_stop_m must be < obstacle_range_m")
+
+
+def bump(heading_rad: float, amplitude: float, sigma_deg: float, n_neurons: int) -> np.ndarray:
+    """A Gaussian input of ``amplitude`` at world heading ``heading_rad``."""
+    return gaussian_bump(
+        heading_rad, sigma_rad=math.radians(sigma_deg), amplitude=amplitude, n_neurons=n_neurons
+    )
+
+
+# ----------------------------------------------------------------------------- appreciation
+
+
+class Appreciation:
+    """Artwork appreciation: the where channel's winner direction, signed by its value.
+
+    A positive winner attracts (a bump at its world heading); a negative one repels (a wider
+    negative bump); neutral and surprise give nothing. Vision answers arrive faster than the
+    motor loop, so they are kept in a leaky trace (``appreciation_trace_tau_s``).
+    """
+
+    def __init__(self, params: BehaviourParams, n_neurons: int) -> None:
+        self.params = params
+        self.n = n_neurons
+        self.trace = np.zeros(n_neurons)
+
+    def observe(
+        self, heading_rad: float, x_px: float, label: str, strength: float, dt_s: float
+    ) -> None:
+        """Add one vision answer: winner column ``x_px`` seen at compass ``heading_rad``."""
+        p = self.params
+        target = wrap_rad(heading_rad + camera_angle_rad(x_px))
+        s = min(float(np.clip(strength, 0.0, 1.0)) * p.appreciation_gain, p.appreciation_max)
+        if label == "positive":
+            new = bump(target, s, p.input_sigma_deg, self.n)
+        elif label == "negative":
+            new = -bump(target, s, p.repulsion_sigma_deg, self.n)
+        else:
+            new = np.zeros(self.n)
+        k = 1.0 - math.exp(-dt_s / p.appreciation_trace_tau_s)
+        self.trace += k * (new - self.trace)
+
+    def decay(self, dt_s: float) -> None:
+        """Let the trace fade (no vision answer this tick)."""
+        self.trace *= math.exp(-dt_s / self.params.appreciation_trace_tau_s)
+
+    def input(self) -> np.ndarray:
+        """The current appreciation input."""
+        return self.trace.copy()
+
+    @property
+    def attraction(self) -> float:
+        """How strongly a liked artwork is pulling now (max of the positive part)."""
+        return float(max(self.trace.max(), 0.0))
+
+
+# ----------------------------------------------------------------------------- route
+
+
+class RouteFollower:
+    """Route following: the compass heading from the odometry position to the next waypoint."""
+
+    def __init__(self, waypoints: np.ndarray, params: BehaviourParams, n_neurons: int) -> None:
+        w = np.asarray(waypoints, dtype=float).reshape(-1, 2)
+        self.waypoints = w
+        self.params = params
+        self.n = n_neurons
+        self.index = 0
+
+    def target_heading(self, x_m: float, y_m: float) -> float | None:
+        """World heading to the current waypoint (advancing, cyclically, when it is reached)."""
+        if len(self.waypoints) == 0:
+            return None
+        for _ in range(len(self.waypoints)):
+            wx, wy = self.waypoints[self.index]
+            if math.hypot(wx - x_m, wy - y_m) > self.params.waypoint_radius_m:
+                return math.atan2(wy - y_m, wx - x_m)
+            self.index = (self.index + 1) % len(self.waypoints)
+        wx, wy = self.waypoints[self.index]
+        return math.atan2(wy - y_m, wx - x_m)
+
+    def input(self, x_m: float, y_m: float) -> np.ndarray:
+        """The route input at the odometry position."""
+        h = self.target_heading(x_m, y_m)
+        if h is None:
+            return np.zeros(self.n)
+        return bump(h, self.params.route_gain, self.params.input_sigma_deg, self.n)
+
+
+# ----------------------------------------------------------------------------- exploration
+
+
+class Exploration:
+    """Random exploration: a wandering preferred world heading.
+
+    The heading turns at a random angular speed (an Ornstein-Uhlenbeck process with time
+    constant ``exploration_tau_s`` and spread ``exploration_sd_deg`` per second), so it wanders
+    smoothly; when it points at a near obstacle it is re-drawn among the free directions.
+    """
+
+    def __init__(self, params: BehaviourParams, n_neurons: int, rng: RngLike = None) -> None:
+        self.params = params
+        self.n = n_neurons
+        self.rng = as_generator(rng)
+        self.heading_rad: float | None = None
+        self.turn_rad_s = 0.0
+
+    def input(
+        self,
+        heading_rad: float,
+        dt_s: float,
+        *,
+        angles_rel_rad: np.ndarray | None = None,
+        activity: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """The exploration input; ``angles_rel_rad``/``activity``: the range sensors now."""
+        p = self.params
+        if self.heading_rad is None:
+            self.heading_rad = heading_rad
+        a = math.exp(-dt_s / p.exploration_tau_s)
+        sd = math.radians(p.exploration_sd_deg) * math.sqrt(1 - a * a)
+        self.turn_rad_s = a * self.turn_rad_s + sd * float(self.rng.standard_normal())
+        self.heading_rad = wrap_rad(self.heading_rad + self.turn_rad_s * dt_s)
+        if angles_rel_rad is not None and activity is not None and len(activity):
+            rel = np.asarray(angles_rel_rad, dtype=float)
+            act = np.asarray(activity, dtype=float)
+            off = np.abs(wrap_rad(rel - wrap_rad(self.heading_rad - heading_rad)))
+            near = off < math.radians(20)
+            if near.any() and act[near].max() > 0.5:
+                free = rel[act == 0]
+                if len(free):
+                    self.heading_rad = wrap_rad(heading_rad + float(self.rng.choice(free)))
+                    self.turn_rad_s = 0.0
+        return bump(self.heading_rad, p.exploration_gain, p.input_sigma_deg, self.n)
+
+
+# ----------------------------------------------------------------------------- obstacles
+
+
+def obstacle_activity(ranges_m: np.ndarray, params: BehaviourParams) -> np.ndarray:
+    """Range -> activity in [0, 1]: 0 beyond ``obstacle_range_m``, 1 at ``obstacle_stop_m``."""
+    r = np.asarray(ranges_m, dtype=float)
+    a = (params.obstacle_range_m - r) / (params.obstacle_range_m - params.obstacle_stop_m)
+    return np.clip(a, 0.0, 1.0)
+
+
+def scan_activity(scan: RangeScan, params: BehaviourParams) -> tuple[np.ndarray, np.ndarray]:
+    """Every range sensor of a ``RangeScan`` as (angles from the front, activity).
+
+    A reading at a sensor's maximum range means "nothing seen" and gives no activity.
+    """
+    angles, act = [], []
+    for kind in ("infrared", "ultrasonic", "laser"):
+        r = np.asarray(getattr(scan, f"{kind}_m"), dtype=float)
+        a = obstacle_activity(r, params)
+        a[r >= float(getattr(scan, f"{kind}_max_m")) - 1e-9] = 0.0
+        angles.append(np.asarray(getattr(scan, f"{kind}_angles_rad"), dtype=float))
+        act.append(a)
+    return np.concatenate(angles), np.concatenate(act)
+
+
+def _offset_table(n_neurons: int, sigma_deg: float) -> np.ndarray:
+    z = np.minimum(np.arange(n_neurons), n_neurons - np.arange(n_neurons)) * (360.0 / n_neurons)
+    return np.exp(-(z**2) / (2 * sigma_deg**2))
+
+
+def obstacle_input(
+    heading_rad: float,
+    angles_rel_rad: np.ndarray,
+    activity: np.ndarray,
+    params: BehaviourParams,
+    n_neurons: int,
+) -> np.ndarray:
+    """Repulsion: minus the strongest activity-weighted Gaussian over sensors, at world headings."""
+    act = np.asarray(activity, dtype=float)
+    keep = act > 0
+    if not keep.any():
+        return np.zeros(n_neurons)
+    where = heading_rad + np.asarray(angles_rel_rad, dtype=float)[keep] + math.pi
+    idx = np.round(where / (2 * math.pi) * n_neurons).astype(np.intp) % n_neurons
+    table = _offset_table(n_neurons, params.obstacle_sigma_deg)
+    g = act[keep, None] * table[(np.arange(n_neurons)[None, :] - idx[:, None]) % n_neurons]
+    return -params.obstacle_gain * g.max(axis=0)
+
+
+# ----------------------------------------------------------------------------- joystick
+
+
+@dataclass(frozen=True)
+class JoystickCommand:
+    """Manual control: a wished world heading (rad) and a speed scale in [0, 1]."""
+
+    heading_rad: float
+    speed: float = 1.0
+
+    def __post_init__(self) -> None:
+        if not math.isfinite(self.heading_rad):
+            raise ValueError("heading_rad must be finite")
+        if not 0.0 <= self.speed <= 1.0:
+            raise ValueError("speed must be in [0, 1]")
+
+
+def joystick_input(
+    cmd: JoystickCommand | None, params: BehaviourParams, n_neurons: int
+) -> np.ndarray:
+    """The joystick's input: a strong bump at the wished heading (none when released)."""
+    if cmd is None:
+        return np.zeros(n_neurons)
+    return bump(cmd.heading_rad, params.joystick_gain, params.input_sigma_deg, n_neurons)
+
+
+# ----------------------------------------------------------------------------- switching
+
+
+@dataclass(frozen=True)
+class SwitchParams:
+    """Behaviour switching: how long each main behaviour holds before the other takes over."""
+
+    appreciation_s: float = 25.0
+    route_s: float = 15.0
+
+    def __post_init__(self) -> None:
+        for name in ("appreciation_s", "route_s"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"{name} must be > 0")
+
+
+class BehaviourSwitch:
+    """Alternately inhibits route following and artwork appreciation (RO-MAN Fig. 5).
+
+    ``weights()`` gives (appreciation, route) gains in {0, 1}: during an appreciation phase
+    route following is inhibited, during a route phase appreciation is.
+    """
+
+    def __init__(self, params: SwitchParams = SwitchParams()) -> None:
+        self.params = params
+        self.phase = "appreciation"
+        self.elapsed_s = 0.0
+
+    def step(self, dt_s: float) -> str:
+        """Advance the timer; return the current phase."""
+        self.elapsed_s += dt_s
+        limit = self.params.appreciation_s if self.phase == "appreciation" else self.params.route_s
+        if self.elapsed_s >= limit:
+            self.phase = "route" if self.phase == "appreciation" else "appreciation"
+            self.elapsed_s = 0.0
+        return self.phase
+
+    def weights(self) -> tuple[float, float]:
+        """(appreciation gain, route gain) for the current phase."""
+        return (1.0, 0.0) if self.phase == "appreciation" else (0.0, 1.0)

@@ -1,0 +1,225 @@
+"""The motor loop (10 Hz): behaviours -> heading field -> rotation and linear speeds.
+
+Also the habituation extension the seeds name as future work: stop in front of a liked
+artwork for a while, then look away from it for a refractory time (switchable).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from dataclasses import field as dc_field
+
+import numpy as np
+
+from berenson._rng import RngLike, child_generators
+from berenson.body.robot import RangeScan
+from berenson.motor.behaviours import (
+    Appreciation,
+    BehaviourParams,
+    BehaviourSwitch,
+    Exploration,
+    JoystickCommand,
+    RouteFollower,
+    SwitchParams,
+    joystick_input,
+    obstacle_input,
+    scan_activity,
+)
+from berenson.motor.readout import (
+    ReadoutParams,
+    guard_speed,
+    linear_speed,
+    rotation_speed,
+    sensor_field,
+)
+from berenson.neural import field as nf
+
+
+@dataclass(frozen=True)
+class HabituationParams:
+    """Stop in front of a liked artwork (off by default: the seeds' robot did not stop).
+
+    Attributes
+    ----------
+    enabled : switch the behaviour on.
+    stop_s : how long the robot stands still in front of the artwork.
+    refractory_s : afterwards appreciation stays inhibited this long (the robot moves on).
+    attraction : minimum appreciation pull that counts as "a liked artwork in front".
+    front_range_m : the laser straight ahead must read less than this (close to it).
+    aligned_deg : the liked direction must be within this angle of the heading.
+    """
+
+    enabled: bool = False
+    stop_s: float = 8.0
+    refractory_s: float = 20.0
+    attraction: float = 0.4
+    front_range_m: float = 2.0
+    aligned_deg: float = 15.0
+
+    def __post_init__(self) -> None:
+        for name in ("stop_s", "refractory_s", "front_range_m", "aligned_deg"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"{name} must be > 0")
+        if not 0 <= self.attraction <= 1:
+            raise ValueError("attraction must be in [0, 1]")
+
+
+@dataclass(frozen=True)
+class MotorParams:
+    """Everything the motor loop needs; ``dt_s`` = 0.1 s is the seeds' 10 Hz motor rate."""
+
+    field: nf.FieldParams = dc_field(default_factory=nf.FieldParams)
+    readout: ReadoutParams = dc_field(default_factory=ReadoutParams)
+    behaviours: BehaviourParams = dc_field(default_factory=BehaviourParams)
+    switching: SwitchParams = dc_field(default_factory=SwitchParams)
+    habituation: HabituationParams = dc_field(default_factory=HabituationParams)
+    dt_s: float = 0.1
+    use_exploration: bool = True
+    use_route: bool = True
+    explore_off_attraction: float = 0.3
+
+    def __post_init__(self) -> None:
+        if not self.dt_s > 0:
+            raise ValueError("dt_s must be > 0")
+        if not self.explore_off_attraction > 0:
+            raise ValueError("explore_off_attraction must be > 0")
+
+
+@dataclass
+class MotorOutput:
+    """One motor tick: the speeds sent and what produced them (for the report)."""
+
+    linear_m_s: float
+    angular_rad_s: float
+    phase: str
+    habituating: bool
+    activity: np.ndarray
+
+
+class MotorController:
+    """Behaviours merged in the Amari field; read-outs give the base speeds."""
+
+    def __init__(
+        self,
+        params: MotorParams = MotorParams(),
+        *,
+        route: np.ndarray | None = None,
+        rng: RngLike = None,
+    ) -> None:
+        self.params = params
+        n = params.field.n_neurons
+        self.n = n
+        (explore_rng,) = child_generators(rng, 1)
+        self.field = nf.new_state(params.field)
+        self.appreciation = Appreciation(params.behaviours, n)
+        self.route = RouteFollower(
+            np.zeros((0, 2)) if route is None else route, params.behaviours, n
+        )
+        self.exploration = Exploration(params.behaviours, n, explore_rng)
+        self.switch = BehaviourSwitch(params.switching)
+        self._stop_left_s = 0.0
+        self._refractory_left_s = 0.0
+        self.stops = 0
+
+    def observe(
+        self, heading_rad: float, x_px: float, label: str, strength: float, dt_s: float
+    ) -> None:
+        """Feed one vision answer (winner column, value, strength) to appreciation."""
+        self.appreciation.observe(heading_rad, x_px, label, strength, dt_s)
+
+    def step(
+        self,
+        *,
+        heading_rad: float,
+        x_m: float,
+        y_m: float,
+        scan: RangeScan,
+        joystick: JoystickCommand | None = None,
+    ) -> MotorOutput:
+        """One 10 Hz tick from the compass, odometry position and range scan."""
+        p = self.params
+        dt = p.dt_s
+        phase = self.switch.step(dt)
+        w_app, w_route = self.switch.weights()
+        hab = p.habituation
+        if self._refractory_left_s > 0:
+            self._refractory_left_s -= dt
+            w_app, w_route = 0.0, 1.0
+        angles, act = scan_activity(scan, p.behaviours)
+        inputs = obstacle_input(heading_rad, angles, act, p.behaviours, self.n)
+        if joystick is not None:
+            inputs += joystick_input(joystick, p.behaviours, self.n)
+        else:
+            inputs += w_app * self.appreciation.input()
+            if p.use_route and w_route > 0:
+                inputs += w_route * self.route.input(x_m, y_m)
+            if p.use_exploration:
+                self._steer_exploration(heading_rad)
+                explore = self.exploration.input(
+                    heading_rad, dt, angles_rel_rad=angles, activity=act
+                )
+                # Exploration is the default behaviour: a liked artwork in sight switches it off,
+                # so the field's hysteresis does not keep the robot on a random heading.
+                gate = 1.0 - min(
+                    1.0, w_app * self.appreciation.attraction / p.explore_off_attraction
+                )
+                inputs += gate * explore
+        nf.step(self.field, inputs, dt, p.field)
+        activity = nf.output(self.field.u, p.field)
+        w = rotation_speed(activity, heading_rad, p.readout)
+        v = linear_speed(sensor_field(angles, act, self.n), p.readout)
+        v = min(v, guard_speed(angles, _ranges(scan), p.readout))
+        if joystick is not None:
+            v *= joystick.speed
+        habituating = False
+        if hab.enabled and joystick is None:
+            if self._stop_left_s > 0:
+                self._stop_left_s -= dt
+                habituating = True
+                if self._stop_left_s <= 0:
+                    self._refractory_left_s = hab.refractory_s
+            elif self._refractory_left_s <= 0 and self._liked_in_front(heading_rad, scan):
+                self._stop_left_s = hab.stop_s
+                self.stops += 1
+                habituating = True
+            if habituating:
+                v, w = 0.0, 0.0
+        return MotorOutput(v, w, phase, habituating, activity)
+
+    def _steer_exploration(self, heading_rad: float) -> None:
+        """Turn the wandering heading away from a disliked artwork it points at."""
+        tr = self.appreciation.trace
+        if tr.min() > -0.2 or self.exploration.heading_rad is None:
+            return
+        bad = float(nf.angles_rad(self.n)[int(np.argmin(tr))])
+        off = float(nf.circular_distance_rad(self.exploration.heading_rad, bad))
+        if abs(off) < math.radians(60):
+            side = 1.0 if off >= 0 else -1.0
+            self.exploration.heading_rad = float(nf.wrap_rad(bad + side * math.radians(100)))
+
+    def _liked_in_front(self, heading_rad: float, scan: RangeScan) -> bool:
+        hab = self.params.habituation
+        if self.switch.weights()[0] == 0:
+            return False
+        tr = self.appreciation.trace
+        if tr.max() < hab.attraction:
+            return False
+        target = float(nf.angles_rad(self.n)[int(np.argmax(tr))])
+        if abs(float(nf.circular_distance_rad(target, heading_rad))) > math.radians(
+            hab.aligned_deg
+        ):
+            return False
+        la = np.asarray(scan.laser_angles_rad)
+        lr = np.asarray(scan.laser_m)
+        front = np.abs(la) <= math.radians(10.0)
+        return bool(front.any() and lr[front].min() < hab.front_range_m)
+
+
+def _ranges(scan: RangeScan) -> np.ndarray:
+    return np.concatenate(
+        [
+            np.asarray(getattr(scan, f"{k}_m"), dtype=float)
+            for k in ("infrared", "ultrasonic", "laser")
+        ]
+    )

@@ -1,0 +1,239 @@
+"""SAW, the selective adaptive winner: an online k-means with a vigilance threshold.
+
+Equations (MODEL.md section 3, RO-MAN seed eq. 1-3)::
+
+    net_j = 1 - (1/N) sum_i |W_ij - I_i|
+    VF_j  = net_j * H_gamma(net_j),       H_gamma(x) = 1 if x > gamma else 0
+    if max_j net_j < gamma:  recruit a neuron with W_j = I            (a_j = 1)
+    else:                    dW_ij = eps * (I_i - W_ij) * (1 - VF_j)  (winner only)
+
+A view exactly at the boundary (``net == gamma``) is *not* recognised (H is strict) and is
+*not* recruited either (recruitment needs ``net < gamma``): the winner adapts with
+``VF = 0``, i.e. by the full ``eps * (I - W)``. Tests pin this down.
+
+When all ``n_max`` neurons are used (the seeds' cap is 500), ``when_full`` decides:
+
+- ``"adapt"`` (default): no recruitment; the nearest neuron adapts as a k-means centre,
+  ``dW = eps * (I - W) * (1 - net)`` (the vigilance gate is ignored, so a far input moves the
+  prototype by at most the share ``1 - net`` of its mismatch instead of overwriting it).
+  Old categories drift rather than disappear, and their associations stay meaningful. The
+  step reports ``vf = net`` (the nearest neuron stands in as the winner, so its associations,
+  e.g. the value LMS, still learn).
+- ``"replace"``: the least recently winning neuron is recycled for the new view (its
+  associations elsewhere, e.g. LMS weights, must be reset by the owner: see ``recycled``).
+- ``"freeze"``: nothing is learned; the view is only categorised.
+
+Distances are computed on an 8-bit copy of the weights with OpenCV (fast, exact to 1/510 per
+component); the winner's ``net`` is then recomputed exactly from the float weights.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import cv2
+import numpy as np
+
+WhenFull = Literal["adapt", "replace", "freeze"]
+
+
+@dataclass(frozen=True)
+class SAWParams:
+    """Parameters of a SAW group.
+
+    Parameters
+    ----------
+    n_inputs : int
+        Size N of an input pattern (20 x 20 log-polar view = 400).
+    n_max : int
+        Maximum number of neurons (seeds: 500).
+    eps : float
+        Adaptation rate of the winner (the seeds' eq. 3 has none, i.e. 1).
+    vigilance_learn, vigilance_test : float
+        gamma in learning mode (0.98) and test mode (0.78).
+    when_full : {"adapt", "replace", "freeze"}
+        Behaviour once ``n_max`` neurons are recruited (see module doc).
+    """
+
+    n_inputs: int = 400
+    n_max: int = 500
+    eps: float = 1.0
+    vigilance_learn: float = 0.98
+    vigilance_test: float = 0.78
+    when_full: WhenFull = "adapt"
+
+    def __post_init__(self) -> None:
+        if self.n_inputs < 1:
+            raise ValueError(f"n_inputs must be >= 1, got {self.n_inputs}")
+        if self.n_max < 1:
+            raise ValueError(f"n_max must be >= 1, got {self.n_max}")
+        if not 0.0 < self.eps <= 1.0:
+            raise ValueError(f"eps must be in (0, 1], got {self.eps}")
+        for name in ("vigilance_learn", "vigilance_test"):
+            v = getattr(self, name)
+            if not 0.0 <= v <= 1.0:
+                raise ValueError(f"{name} must be in [0, 1], got {v}")
+        if self.when_full not in ("adapt", "replace", "freeze"):
+            raise ValueError(f"when_full must be adapt, replace or freeze, got {self.when_full!r}")
+
+
+def net_activity(weights: np.ndarray, pattern: np.ndarray) -> np.ndarray:
+    """``net_j = 1 - mean_i |W_ij - I_i|`` for every neuron (rows of ``weights``).
+
+    ``pattern`` may be one pattern ``(N,)`` (result ``(n,)``) or a batch ``(k, N)``
+    (result ``(k, n)``). Plain numpy; :class:`SAW` uses a faster 8-bit search.
+    """
+    w = np.asarray(weights, dtype=float)
+    p = np.asarray(pattern, dtype=float)
+    if p.ndim == 1:
+        return 1.0 - np.abs(w - p).mean(axis=1)
+    return 1.0 - np.abs(w[None, :, :] - p[:, None, :]).mean(axis=2)
+
+
+def visual_feature(net: np.ndarray, vigilance: float) -> np.ndarray:
+    """``VF_j = net_j * H_gamma(net_j)`` with a strict Heaviside (``net > gamma``)."""
+    n = np.asarray(net, dtype=float)
+    return np.where(n > vigilance, n, 0.0)
+
+
+@dataclass
+class SAWStep:
+    """What one learning step did: the winning neuron, its activity, and how it learned."""
+
+    winner: int
+    net: float
+    vf: float
+    recruited: bool
+    recycled: bool = False
+
+
+class SAW:
+    """A SAW group: weights of the recruited neurons and their learning rule.
+
+    Parameters
+    ----------
+    params : SAWParams
+    """
+
+    def __init__(self, params: SAWParams | None = None) -> None:
+        self.params = params or SAWParams()
+        p = self.params
+        self.weights_ = np.zeros((p.n_max, p.n_inputs), dtype=np.float32)
+        self._w8 = np.zeros((p.n_max, p.n_inputs), dtype=np.uint8)
+        self.n_used_ = 0
+        self.last_win_ = np.zeros(p.n_max, dtype=np.int64)  # step of last win (for "replace")
+        self.step_ = 0
+
+    # -- state -------------------------------------------------------------------------
+    @property
+    def n_used(self) -> int:
+        """Number of recruited neurons."""
+        return self.n_used_
+
+    @property
+    def full(self) -> bool:
+        """True when all ``n_max`` neurons are recruited."""
+        return self.n_used_ >= self.params.n_max
+
+    def set_weights(self, weights: np.ndarray) -> None:
+        """Replace the recruited neurons by ``weights`` (rows), e.g. when loading."""
+        w = np.asarray(weights, dtype=np.float32)
+        if w.ndim != 2 or w.shape[1] != self.params.n_inputs or w.shape[0] > self.params.n_max:
+            raise ValueError(f"weights must be (<= {self.params.n_max}, {self.params.n_inputs})")
+        self.weights_[:] = 0
+        self.weights_[: len(w)] = w
+        self.n_used_ = len(w)
+        self._w8[: len(w)] = _quantise(w)
+
+    # -- recognition -------------------------------------------------------------------
+    def nearest(self, patterns: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Winner index and exact ``net`` of the winner for each pattern ``(k, N)``.
+
+        With no neuron recruited the winner is -1 and ``net`` is 0.
+        """
+        x = np.atleast_2d(np.asarray(patterns, dtype=np.float32))
+        k = len(x)
+        if self.n_used_ == 0:
+            return np.full(k, -1, dtype=np.int64), np.zeros(k)
+        _, idx = cv2.batchDistance(
+            _quantise(x), self._w8[: self.n_used_], cv2.CV_32S, normType=cv2.NORM_L1, K=1
+        )
+        win = idx[:, 0].astype(np.int64)
+        net = 1.0 - np.abs(self.weights_[win] - x).mean(axis=1, dtype=np.float64)
+        return win, net
+
+    def activity(self, patterns: np.ndarray, vigilance: float | None = None) -> np.ndarray:
+        """Full ``VF`` activity ``(k, n_used)`` (plain numpy, for inspection and tests)."""
+        gamma = self.params.vigilance_test if vigilance is None else vigilance
+        net = net_activity(self.weights_[: self.n_used_], np.atleast_2d(patterns))
+        return visual_feature(net, gamma)
+
+    def recognise(
+        self, patterns: np.ndarray, vigilance: float | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Categorise without learning: WTA winner and its ``VF`` (0 if below vigilance).
+
+        Returns ``(winner (k,), vf (k,))``; ``winner`` is -1 where nothing is recognised.
+        """
+        gamma = self.params.vigilance_test if vigilance is None else vigilance
+        win, net = self.nearest(patterns)
+        vf = visual_feature(net, gamma)
+        win = np.where(vf > 0, win, -1)
+        return win, vf
+
+    # -- learning ----------------------------------------------------------------------
+    def learn(self, pattern: np.ndarray, vigilance: float | None = None) -> SAWStep:
+        """One online learning step on one pattern ``(N,)`` (recruit or adapt)."""
+        p = self.params
+        gamma = p.vigilance_learn if vigilance is None else vigilance
+        x = np.asarray(pattern, dtype=np.float32).reshape(-1)
+        if x.shape[0] != p.n_inputs:
+            raise ValueError(f"pattern has {x.shape[0]} values, expected {p.n_inputs}")
+        self.step_ += 1
+        win_a, net_a = self.nearest(x[None])
+        win, net = int(win_a[0]), float(net_a[0])
+        if win < 0 or net < gamma:
+            if not self.full:
+                j = self.n_used_
+                self.n_used_ += 1
+                self._store(j, x)
+                self.last_win_[j] = self.step_
+                return SAWStep(winner=j, net=1.0, vf=1.0, recruited=True)
+            if p.when_full == "replace":
+                j = int(np.argmin(self.last_win_[: self.n_used_]))
+                self._store(j, x)
+                self.last_win_[j] = self.step_
+                return SAWStep(winner=j, net=1.0, vf=1.0, recruited=True, recycled=True)
+            if p.when_full == "freeze":
+                return SAWStep(winner=win, net=net, vf=0.0, recruited=False)
+            # "adapt": k-means step of the nearest neuron, gate ignored
+            self._adapt(win, x, 1.0 - net)
+            return SAWStep(winner=win, net=net, vf=net, recruited=False)
+        vf = float(visual_feature(net, gamma))
+        self._adapt(win, x, 1.0 - vf)
+        return SAWStep(winner=win, net=net, vf=vf, recruited=False)
+
+    def _adapt(self, win: int, x: np.ndarray, gain: float) -> None:
+        w = self.weights_[win]
+        w += (self.params.eps * (x - w) * gain).astype(np.float32)
+        self._w8[win] = _quantise(w)
+        self.last_win_[win] = self.step_
+
+    def _store(self, j: int, x: np.ndarray) -> None:
+        self.weights_[j] = x
+        self._w8[j] = _quantise(x)
+
+    def copy(self) -> SAW:
+        """An independent copy (same parameters, copied state)."""
+        new = SAW(self.params)
+        new.weights_ = self.weights_.copy()
+        new._w8 = self._w8.copy()
+        new.n_used_ = self.n_used_
+        new.last_win_ = self.last_win_.copy()
+        new.step_ = self.step_
+        return new
+
+
+def _quantise(x: np.ndarray) -> np.ndarray:
+    return np.clip(np.rint(np.asarray(x) * 255.0), 0, 255).astype(np.uint8)

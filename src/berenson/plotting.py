@@ -1,0 +1,50 @@
+"""Shared plotting setup: matplotlib without a display, value colours of the seeds."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+# The seeds' colours: red positive, blue negative, yellow neutral, pink surprise.
+VALUE_COLOURS = {
+    "positive": "#e41a1c",
+    "negative": "#1f4fe0",
+    "neutral": "#f2d600",
+    "surprise": "#ff69b4",
+}
+_EXTRA = ["#4daf4a", "#984ea3", "#ff7f00", "#a65628", "#17becf", "#7f7f7f", "#bcbd22", "#8c564b"]
+
+
+def value_colour(label: str | None, labels: tuple[str, ...] = ()) -> str:
+    """Colour of a value: the seeds' four, then a fixed palette for other labels."""
+    if label is None:
+        return "#808080"
+    if label in VALUE_COLOURS:
+        return VALUE_COLOURS[label]
+    others = [lab for lab in labels if lab not in VALUE_COLOURS]
+    i = others.index(label) if label in others else abs(hash(label))
+    return _EXTRA[i % len(_EXTRA)]
+
+
+def pyplot() -> Any:
+    """matplotlib.pyplot on the Agg backend."""
+    import matplotlib
+
+    matplotlib.use("Agg", force=True)
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def save_figure(fig: Any, path: str | Path) -> Path:
+    """Save a figure as PNG atomically and close it."""
+    import io
+
+    from berenson.io import atomic_open
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
+    pyplot().close(fig)
+    with atomic_open(path, "wb") as fh:
+        fh.write(buf.getvalue())
+    return Path(path)

@@ -1,0 +1,261 @@
+"""The vision front end (MODEL.md section 2).
+
+camera frame -> grayscale 320 x 240 -> Sobel gradient magnitude -> DoG saliency (sigma 2 and
+4 px) -> focus points: local maxima of saliency taken in decreasing order, each inhibiting a
+disc of radius 20 px around it -> a local view (disc of radius 60 px) around each point ->
+log-polar resampling, 20 rings x 20 angles = 400 values scaled to [0, 1].
+
+In learning mode 5 points are taken in the central area of the image only; in test mode 15
+over the whole image. The local views are taken from the gradient image (contrast and
+lighting change the gradient less than the grey levels); ``view_source="gray"`` takes them
+from the grey levels instead.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Literal
+
+import cv2
+import numpy as np
+
+
+@dataclass(frozen=True)
+class FrontEndParams:
+    """Every number of the front end, with the seeds' defaults.
+
+    Parameters
+    ----------
+    width_px, height_px : int
+        Frame size after resampling (320 x 240).
+    dog_sigma1_px, dog_sigma2_px : float
+        Centre and surround of the difference-of-Gaussians saliency filter (2 and 4 px).
+    inhibition_radius_px : float
+        Radius of the local competition between focus points (20 px).
+    view_radius_px : float
+        Radius of a local view (60 px).
+    n_rings, n_angles : int
+        Log-polar resolution (20 x 20 = 400).
+    min_radius_px : float
+        Radius of the innermost ring.
+    n_learn, n_test : int
+        Focus points per image when learning (5) and testing (15).
+    central_half_width_px, central_half_height_px : float
+        Learning takes points only within this box around the image centre.
+    view_source : {"gradient", "gray"}
+        Image the local views are sampled from.
+    view_blur_px : float
+        Gaussian blur of the source before bilinear log-polar sampling. (Sampling each ring
+        from a source blurred in proportion to its radius was tried: 5x slower and no better
+        on the dev scenes, so it is not offered.)
+    """
+
+    width_px: int = 320
+    height_px: int = 240
+    dog_sigma1_px: float = 2.0
+    dog_sigma2_px: float = 4.0
+    inhibition_radius_px: float = 20.0
+    view_radius_px: float = 60.0
+    n_rings: int = 20
+    n_angles: int = 20
+    min_radius_px: float = 2.0
+    n_learn: int = 5
+    n_test: int = 15
+    central_half_width_px: float = 80.0
+    central_half_height_px: float = 60.0
+    view_source: Literal["gradient", "gray"] = "gradient"
+    view_blur_px: float = 1.0
+
+    def __post_init__(self) -> None:
+        positive = (
+            "width_px", "height_px", "dog_sigma1_px", "dog_sigma2_px", "inhibition_radius_px",
+            "view_radius_px", "n_rings", "n_angles", "min_radius_px", "n_learn", "n_test",
+            "central_half_width_px", "central_half_height_px",
+        )  # fmt: skip
+        for name in positive:
+            if not getattr(self, name) > 0:
+                raise ValueError(f"{name} must be > 0, got {getattr(self, name)}")
+        if self.dog_sigma2_px <= self.dog_sigma1_px:
+            raise ValueError("dog_sigma2_px must be larger than dog_sigma1_px")
+        if self.min_radius_px >= self.view_radius_px:
+            raise ValueError("min_radius_px must be smaller than view_radius_px")
+        if self.view_source not in ("gradient", "gray"):
+            raise ValueError(f"view_source must be gradient or gray, got {self.view_source!r}")
+        if self.view_blur_px < 0:
+            raise ValueError(f"view_blur_px must be >= 0, got {self.view_blur_px}")
+
+    @property
+    def n_view(self) -> int:
+        """Size N of a local view (rings x angles)."""
+        return self.n_rings * self.n_angles
+
+
+@dataclass
+class Views:
+    """Focus points and their local views for one frame.
+
+    Attributes
+    ----------
+    points : (k, 2) float array
+        Focus points (x, y) in pixels of the resampled frame, in decreasing saliency.
+    saliency : (k,) float array
+        Saliency at each point.
+    views : (k, N) float32 array
+        Log-polar local views, values in [0, 1].
+    scale : (2,) float array
+        (sx, sy): multiply original-image pixels by these to get frame pixels.
+    """
+
+    points: np.ndarray
+    saliency: np.ndarray
+    views: np.ndarray
+    scale: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.points)
+
+
+class FrontEnd:
+    """A front end with its sampling grids precomputed (reuse it across frames)."""
+
+    def __init__(self, params: FrontEndParams | None = None) -> None:
+        self.params = params or FrontEndParams()
+
+    @cached_property
+    def _offsets(self) -> tuple[np.ndarray, np.ndarray]:
+        p = self.params
+        radii = np.geomspace(p.min_radius_px, p.view_radius_px, p.n_rings)
+        angles = 2.0 * np.pi * np.arange(p.n_angles) / p.n_angles
+        dx = (radii[:, None] * np.cos(angles)[None, :]).astype(np.float32).ravel()
+        dy = (radii[:, None] * np.sin(angles)[None, :]).astype(np.float32).ravel()
+        return dx, dy
+
+    def prepare(self, image: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Grayscale float32 frame at the working size, and the scale factors (sx, sy)."""
+        p = self.params
+        img = np.asarray(image)
+        if img.ndim == 3:
+            if img.shape[2] == 4:
+                img = img[:, :, :3]
+            img = cv2.cvtColor(img.astype(np.float32), cv2.COLOR_RGB2GRAY)
+        if img.ndim != 2 or img.shape[0] < 2 or img.shape[1] < 2:
+            raise ValueError(f"expected a 2-D (or colour) image, got shape {np.shape(image)}")
+        img = img.astype(np.float32)
+        if img.dtype != np.uint8 and np.issubdtype(np.asarray(image).dtype, np.floating):
+            if img.max() <= 1.0 + 1e-6:
+                img = img * 255.0
+        h, w = img.shape
+        if (w, h) != (p.width_px, p.height_px):
+            interp = cv2.INTER_AREA if w > p.width_px else cv2.INTER_LINEAR
+            img = cv2.resize(img, (p.width_px, p.height_px), interpolation=interp)
+        scale = np.array([p.width_px / w, p.height_px / h])
+        return img, scale
+
+    def gradient(self, frame: np.ndarray) -> np.ndarray:
+        """Sobel gradient magnitude of a float32 frame."""
+        gx = cv2.Sobel(frame, cv2.CV_32F, 1, 0, ksize=3)
+        gy = cv2.Sobel(frame, cv2.CV_32F, 0, 1, ksize=3)
+        return cv2.magnitude(gx, gy)
+
+    def saliency(self, grad: np.ndarray) -> np.ndarray:
+        """DoG of the gradient image (centre sigma1 minus surround sigma2), rectified."""
+        p = self.params
+        c = cv2.GaussianBlur(grad, _ksize(p.dog_sigma1_px), p.dog_sigma1_px, borderType=cv2.BORDER_REFLECT)
+        s = cv2.GaussianBlur(grad, _ksize(p.dog_sigma2_px), p.dog_sigma2_px, borderType=cv2.BORDER_REFLECT)
+        return np.maximum(c - s, 0.0)
+
+    def focus_points(
+        self, sal: np.ndarray, n: int, *, central_only: bool = False
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Up to ``n`` focus points: local maxima of ``sal`` in decreasing order, each one
+        inhibiting the others within ``inhibition_radius_px``."""
+        p = self.params
+        r = p.inhibition_radius_px
+        k = 3
+        dil = cv2.dilate(sal, np.ones((k, k), np.uint8))
+        mask = (sal >= dil) & (sal > 0)
+        if central_only:
+            h, w = sal.shape
+            yy, xx = np.ogrid[:h, :w]
+            mask &= (np.abs(xx - (w - 1) / 2.0) <= p.central_half_width_px) & (
+                np.abs(yy - (h - 1) / 2.0) <= p.central_half_height_px
+            )
+        ys, xs = np.nonzero(mask)
+        vals = sal[ys, xs]
+        order = np.lexsort((xs, ys, -vals))  # decreasing saliency; ties by position
+        xs, ys, vals = xs[order].astype(float), ys[order].astype(float), vals[order]
+        alive = np.ones(len(xs), dtype=bool)
+        chosen: list[int] = []
+        r2 = r * r
+        start = 0
+        while len(chosen) < n:
+            nxt = np.flatnonzero(alive[start:])
+            if len(nxt) == 0:
+                break
+            i = start + int(nxt[0])
+            chosen.append(i)
+            alive[i] = False
+            start = i + 1
+            tail = slice(start, None)
+            d2 = (xs[tail] - xs[i]) ** 2 + (ys[tail] - ys[i]) ** 2
+            alive[tail] &= d2 > r2
+        idx = np.asarray(chosen, dtype=np.int64)
+        return np.stack([xs[idx], ys[idx]], axis=1), vals[idx]
+
+    def local_views(self, source: np.ndarray, points: np.ndarray) -> np.ndarray:
+        """Log-polar views ``(k, N)`` of ``source`` around ``points``, scaled to [0, 1].
+
+        Outside the image the view is padded with zeros (no gradient there).
+        """
+        p = self.params
+        k = len(points)
+        if k == 0:
+            return np.zeros((0, p.n_view), dtype=np.float32)
+        dx, dy = self._offsets
+        mapx = (points[:, 0:1].astype(np.float32) + dx[None, :]).astype(np.float32)
+        mapy = (points[:, 1:2].astype(np.float32) + dy[None, :]).astype(np.float32)
+        src = cv2.GaussianBlur(source, (0, 0), p.view_blur_px) if p.view_blur_px > 0 else source
+        v = cv2.remap(src, mapx, mapy, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+        lo = v.min(axis=1, keepdims=True)
+        hi = v.max(axis=1, keepdims=True)
+        span = np.where(hi - lo > 1e-6, hi - lo, 1.0)
+        return ((v - lo) / span).astype(np.float32)
+
+    def extract(self, image: np.ndarray, *, n_points: int | None = None, learning: bool = False) -> Views:
+        """Focus points and log-polar views of one image.
+
+        Parameters
+        ----------
+        image : array
+            Grayscale (or RGB) image of any size; resampled to the working size.
+        n_points : int, optional
+            Number of focus points (default: ``n_learn`` when learning, ``n_test`` otherwise).
+        learning : bool
+            Learning mode: points only in the central area.
+        """
+        p = self.params
+        frame, scale = self.prepare(image)
+        grad = self.gradient(frame)
+        sal = self.saliency(grad)
+        n = (p.n_learn if learning else p.n_test) if n_points is None else int(n_points)
+        pts, vals = self.focus_points(sal, n, central_only=learning)
+        source = grad if p.view_source == "gradient" else frame
+        views = self.local_views(source, pts)
+        return Views(points=pts, saliency=vals, views=views, scale=scale)
+
+
+def _ksize(sigma: float) -> tuple[int, int]:
+    k = 2 * int(np.ceil(3.0 * sigma)) + 1  # +-3 sigma holds 99.7 % of the kernel
+    return (k, k)
+
+
+def extract_views(
+    image: np.ndarray,
+    *,
+    n_points: int | None = None,
+    learning: bool = False,
+    params: FrontEndParams | None = None,
+) -> Views:
+    """Focus points and log-polar local views of ``image`` (see :class:`FrontEnd`)."""
+    return FrontEnd(params).extract(image, n_points=n_points, learning=learning)

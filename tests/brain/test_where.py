@@ -1,0 +1,158 @@
+"""Where channel: centre votes, integration, normalisation, competition, OM vs NM."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from berenson.brain.where import (
+    WhereParams,
+    centre_index,
+    compete,
+    decide,
+    integrate,
+    normalise,
+    position_on_axis,
+)
+from berenson.neural.population_code import bump
+
+M = 60
+
+
+def _params(a: float, sigma: float = 2.0, circular: bool = True) -> WhereParams:
+    return WhereParams(m_x=M, sigma=sigma, normalisation_a=a, circular=circular)
+
+
+def test_centre_index_known_answers():
+    ref = (M - 1) / 2.0  # 29.5: the image-centre index
+    # a view now at 35 that was learned at 30 (5 right of centre... of its learned spot)
+    np.testing.assert_allclose(centre_index(np.array([35.0]), np.array([30]), M), [ref + 5])
+    np.testing.assert_allclose(centre_index(np.array([30.0]), np.array([30]), M), [ref])
+
+
+def test_centre_index_wraps_when_circular_and_is_nan_otherwise():
+    c = centre_index(np.array([5.0, 58.0]), np.array([50, 2]), M)
+    np.testing.assert_allclose(c, [np.mod(29.5 + 5 - 50, M), np.mod(29.5 + 58 - 2, M)])
+    np.testing.assert_allclose(c, [44.5, 25.5])
+    flat = centre_index(np.array([5.0, 58.0, 30.0]), np.array([50, 2, 29]), M, circular=False)
+    assert np.isnan(flat[0]) and np.isnan(flat[1]) and flat[2] == pytest.approx(30.5)
+
+
+def test_integrate_known_answer():
+    centres = np.array([10.0, 40.0, 40.0])
+    values = np.array([[1.0, 0.0], [0.0, 0.5], [0.2, 0.5]])
+    pvi, support = integrate(centres, values, M, 2.0)
+    g10, g40 = bump(10.0, M, 2.0, circular=True), bump(40.0, M, 2.0, circular=True)
+    np.testing.assert_allclose(pvi[0], g10 + 0.2 * g40)
+    np.testing.assert_allclose(pvi[1], 1.0 * g40)
+    np.testing.assert_allclose(support, g10 + 2 * g40)
+
+
+def test_integrate_ignores_nan_votes():
+    pvi, support = integrate(np.array([np.nan, 20.0]), np.array([[5.0], [1.0]]), M, 2.0)
+    np.testing.assert_allclose(pvi[0], bump(20.0, M, 2.0, circular=True))
+    np.testing.assert_allclose(support, bump(20.0, M, 2.0, circular=True))
+
+
+def test_normalise_known_answer_and_zero_denominator():
+    pvi = np.array([[2.0, 0.0, 1.0]])
+    support = np.array([4.0, 0.0, 1.0])
+    np.testing.assert_allclose(normalise(pvi, support, 1.0), [[0.4, 0.0, 0.5]])
+    np.testing.assert_allclose(normalise(pvi, support, 0.0), [[0.5, 0.0, 1.0]])  # 0/0 -> 0
+
+
+@pytest.mark.parametrize("a", [0.0, 0.5, 2.0, 5.0])
+def test_lone_vote_versus_cluster(a):
+    """Normalised field: a lone vote scores 1/(1+A), a cluster of 3 agreeing views 3/(3+A)."""
+    centres = np.array([10.0, 40.0, 40.0, 40.0])
+    values = np.array([[1.0, 0.0], [0.0, 1.0], [0.0, 1.0], [0.0, 1.0]])
+    pvi, support = integrate(centres, values, M, 2.0)
+    npvi = normalise(pvi, support, a)
+    assert npvi[0, 10] == pytest.approx(1.0 / (1.0 + a), abs=1e-12)
+    assert npvi[1, 40] == pytest.approx(3.0 / (3.0 + a), abs=1e-12)
+    res = decide(centres, values, M, _params(a), "nm")
+    if a == 0.0:  # with no A the lone vote is as strong as the cluster (the MODEL's warning)
+        assert res.activity == pytest.approx(1.0)
+        assert res.competition[0, 10] == pytest.approx(res.competition[1, 40])
+    else:
+        assert (res.label_index, res.position_index) == (1, 40)
+        assert res.activity == pytest.approx(3.0 / (3.0 + a), abs=1e-12)
+
+
+def test_compete_known_answer_and_ties():
+    f = np.array([[1.0, 2.0, 0.0], [1.0, 0.5, 0.0], [0.2, 0.1, 0.0]])
+    c = compete(f)
+    np.testing.assert_allclose(c[:, 0], [0.0, 0.0, -0.8])  # tie for the max: both zero
+    np.testing.assert_allclose(c[:, 1], [1.5, -1.5, -1.9])
+    np.testing.assert_allclose(c[:, 2], [0.0, 0.0, 0.0])
+
+
+def test_compete_single_value_is_identity():
+    f = np.array([[0.3, 0.7]])
+    np.testing.assert_array_equal(compete(f), f)
+
+
+def test_compete_matches_definition_on_random_fields():
+    f = np.random.default_rng(0).random((4, 30))
+    expected = np.stack([f[e] - np.delete(f, e, axis=0).max(axis=0) for e in range(4)])
+    np.testing.assert_allclose(compete(f), expected)
+
+
+def _fig6():
+    """The seeds' Fig. 6: a pentagon (5 views, centred at 15) seen with a negative value,
+    whose views generalise ambiguously (they also carry some positive value), and a triangle
+    (3 views, centred at 45) with a clear positive value. Values: (positive, negative)."""
+    centres = np.array([15.0] * 5 + [45.0] * 3)
+    values = np.array([[0.3, 0.9]] * 5 + [[1.0, 0.0]] * 3)
+    return centres, values
+
+
+@pytest.mark.parametrize("a", [0.5, 2.0])
+def test_fig6_om_and_nm_winners_differ(a):
+    centres, values = _fig6()
+    om = decide(centres, values, M, _params(a), "om")
+    nm = decide(centres, values, M, _params(a), "nm")
+    # OM: the plain sum of 5 bubbles beats 3 bubbles: the negative pentagon wins (4.5 > 3)
+    assert (om.label_index, om.position_index) == (1, 15)
+    assert om.activity == pytest.approx(4.5, abs=1e-9)
+    np.testing.assert_array_equal(om.competition, om.pvi)
+    # NM: normalised and in competition, the pentagon's mixed votes cancel:
+    # C_neg(15) = (4.5 - 1.5) / (5 + A) < C_pos(45) = 3 / (3 + A)
+    assert (nm.label_index, nm.position_index) == (0, 45)
+    assert nm.activity == pytest.approx(3.0 / (3.0 + a), abs=1e-9)
+    assert nm.competition[1, 15] == pytest.approx(3.0 / (5.0 + a), abs=1e-9)
+
+
+def test_decide_without_votes():
+    res = decide(np.array([np.nan, np.nan]), np.zeros((2, 3)), M, _params(1.0), "nm")
+    assert res.label_index == -1 and res.position_index == -1 and res.activity == 0.0
+    res = decide(np.zeros(0), np.zeros((0, 3)), M, _params(1.0), "om")
+    assert res.label_index == -1
+
+
+def test_decide_wraps_votes_around_the_border():
+    """Circular fields: votes at 59.6 and 0.4 add up across the edge (both 0.4 from neuron 0)."""
+    centres = np.array([59.6, 0.4])
+    values = np.ones((2, 1))
+    res = decide(centres, values, M, _params(1.0), "om")
+    assert res.position_index == 0
+    assert res.activity == pytest.approx(2 * np.exp(-(0.4**2) / 8), rel=1e-9)
+    flat = decide(centres, values, M, _params(1.0, circular=False), "om")
+    assert flat.activity == pytest.approx(np.exp(-(0.4**2) / 8), rel=1e-9)
+
+
+def test_position_on_axis_for_a_given_value():
+    centres, values = _fig6()
+    assert position_on_axis(centres, values, 1, M, _params(2.0), "nm") == 15
+    assert position_on_axis(centres, values, 0, M, _params(2.0), "nm") == 45
+
+
+@pytest.mark.parametrize("kw,field", [({"m_x": 1}, "m_x"), ({"sigma": 0.0}, "sigma"),
+                                      ({"normalisation_a": -1.0}, "normalisation_a")])  # fmt: skip
+def test_params_validated(kw, field):
+    with pytest.raises(ValueError, match=field):
+        WhereParams(**kw)
+
+
+def test_seed_defaults():
+    assert WhereParams().m_x == 60

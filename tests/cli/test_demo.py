@@ -1,0 +1,45 @@
+"""``berenson demo`` end to end, and its bad inputs."""
+
+from __future__ import annotations
+
+import json
+
+from berenson.cli import main
+
+
+def test_demo_writes_report(tmp_path, capsys) -> None:
+    # One run also covers the missing SSC-32 port: one warning, the simulated head goes on.
+    out = tmp_path / "demo"
+    port = str(tmp_path / "ttyUSB7")
+    rc = main(["demo", "--minutes", "0.15", "--seed", "3", "--vision-hz", "5", "--quiet", "--head-port", port, "--out", str(out)])  # fmt: skip
+    assert rc == 0
+    cap = capsys.readouterr()
+    assert "approach ratio" in cap.out and "collisions" in cap.out
+    assert "ttyUSB7" in cap.err and "simulated head" in cap.err
+    s = json.loads((out / "summary.json").read_text())
+    assert s["head"] == "simulated"
+    for key in (
+        "approach_ratio",
+        "expression_agreement",
+        "collisions",
+        "distance_m",
+        "time_near_s",
+    ):
+        assert key in s
+    assert (
+        (out / "index.html").exists()
+        and (out / "map.png").exists()
+        and (out / "timeline.png").exists()
+    )
+
+
+def test_demo_bad_minutes(tmp_path, capsys) -> None:
+    assert main(["demo", "--minutes", "0", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert "--minutes" in err and err.count("\n") == 1
+
+
+def test_demo_missing_museum_file(tmp_path, capsys) -> None:
+    assert main(["demo", "--museum", str(tmp_path / "nope.yaml"), "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert "nope.yaml" in err and "Traceback" not in err

@@ -1,0 +1,96 @@
+"""The population study with the real Brain: the fast scan path, determinism, workers."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from berenson.experiments import datasets as ds
+from berenson.experiments import population as pop
+from berenson.experiments.population_stats import iteration_of_matching
+
+PARAMS = pop.PopulationParams(n_robots=4, t1_per_object=5, check_per_object=2, n_points=120)
+
+
+@pytest.fixture(scope="module")
+def builtin() -> ds.StudyData:
+    data = ds.shipped_study("builtin")
+    return dataclasses.replace(data, tests=data.tests[:8])
+
+
+def _strip(rows):
+    return [{k: v for k, v in r.items() if k != "seconds"} for r in rows]
+
+
+def test_goal_area_shortcut_equals_full_scan(builtin):
+    st, plans = pop.plan_study(builtin, PARAMS, rng=0)
+    brain = st.spec.build(st.labels, np.random.default_rng(0))
+    for i in plans[1].t1:
+        pop._learn(brain, builtin.lab.samples[i], 0.3, pass_eps=True)
+    fast = pop.goal_iterations(brain, builtin.tests, n_points=PARAMS.n_points)
+    full = []
+    for g in builtin.tests:
+        views = ds.extract_views(ds.load_image(g.image), n_points=PARAMS.n_points, learning=False)
+        per = brain._perceive_views(views)
+        names = np.array([*brain.labels, None], dtype=object)[per.ei]
+        full.append(
+            iteration_of_matching(
+                views.points[:, 0],
+                views.points[:, 1],
+                names,
+                gx=g.gx,
+                gy=g.gy,
+                goal=g.goal,
+                tolerance=g.tolerance,
+            )  # fmt: skip
+        )
+    assert fast == full
+    assert any(v > 0 for v in fast)
+
+
+def test_views_are_reproducible(builtin):
+    img = ds.load_image(builtin.tests[0].image)
+    a = ds.extract_views(img, n_points=200, learning=False)
+    for _ in range(5):
+        b = ds.extract_views(img.copy(), n_points=200, learning=False)
+        np.testing.assert_array_equal(a.points, b.points)
+        np.testing.assert_array_equal(a.views, b.views)
+
+
+def test_brain_population_same_seed_same_answers_any_workers(builtin):
+    a = pop.run_population(builtin, PARAMS, rng=3)
+    b = pop.run_population(builtin, PARAMS, rng=3, workers=2)
+    assert _strip(a.robots) == _strip(b.robots)
+    out = pop.analyse(a)
+    # P1's second lab learning leaves every answer as it was (the seed's "P = P1")
+    assert out["p1_same_answer_fraction"] == 1.0
+    assert out["populations"]["P"]["deviation"] == 0.0  # the Brain is deterministic
+    assert pop._PRELOADED == {}
+
+
+def test_brain_population_on_dask(builtin):
+    distributed = pytest.importorskip("distributed")
+    serial = pop.run_population(builtin, PARAMS, rng=5)
+    with (
+        distributed.LocalCluster(
+            n_workers=2,
+            threads_per_worker=1,
+            processes=False,
+            protocol="tcp://",
+            host="127.0.0.1",
+            dashboard_address=None,
+        ) as c,  # fmt: skip
+        distributed.Client(c) as client,
+    ):
+        res = pop.run_population(builtin, PARAMS, rng=5, scheduler=client)
+    assert _strip(res.robots) == _strip(serial.robots)
+
+
+def test_benchmark_quick_runs():
+    from berenson.bench import all_benchmarks
+
+    figures = all_benchmarks()["population"](True)
+    assert figures["robots"] == 4 and figures["local_2proc_s"] > 0
+    assert "dask_speedup_1_to_2" in figures or figures.get("dask") == "not installed"

@@ -1,0 +1,170 @@
+"""The closed loop: teaching then visiting, metrics, determinism, the SSC-32 fallback."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from berenson.experiments import visit as V
+
+FAST = V.VisitParams(
+    visit_s=12.0,
+    vision_hz=5.0,
+    teach_distances_m=(2.0,),
+    teach_offsets_m=(0.0,),
+    neutral_views=4,
+    snapshots=2,
+)
+
+
+@pytest.fixture(scope="module")
+def museum():
+    from berenson.world.museum import default_museum
+
+    return default_museum()
+
+
+@pytest.fixture(scope="module")
+def result(museum):
+    return V.run_visit(FAST, museum=museum, rng=5)
+
+
+def test_visit_runs_and_reports_the_metrics(result) -> None:
+    s = result.summary
+    for key in (
+        "approach_ratio",
+        "expression_agreement",
+        "collisions",
+        "distance_m",
+        "time_near_s",
+    ):
+        assert key in s
+    assert s["collisions"] == 0
+    assert s["distance_m"] > 0.5
+    assert s["approach_ratio"] > 0
+    assert set(s["time_near_s"]) == {a.id for a in result.museum.artworks}
+    assert set(result.taught.values()) <= {"positive", "negative"}
+    assert len(result.snapshots) == 2
+    assert result.timeline["activity"].shape[1] == 72
+    assert s["head"] == "simulated"
+
+
+def test_same_seed_same_visit(museum, result) -> None:
+    again = V.run_visit(FAST, museum=museum, rng=5)
+    for k in (
+        "approach_ratio",
+        "distance_m",
+        "collisions",
+        "expression_agreement",
+        "time_near_s",
+        "learned",
+    ):
+        assert again.summary[k] == result.summary[k]
+    np.testing.assert_array_equal(again.trajectory, result.trajectory)
+
+
+def test_missing_head_port_falls_back(museum, tmp_path) -> None:
+    msgs: list[str] = []
+    p = V.VisitParams(
+        visit_s=1.0,
+        vision_hz=5.0,
+        teach_distances_m=(2.0,),
+        teach_offsets_m=(0.0,),
+        neutral_views=0,
+        snapshots=0,
+    )
+    r = V.run_visit(p, museum=museum, rng=1, head_port=str(tmp_path / "ttyUSB9"), warn=msgs.append)
+    assert r.summary["head"] == "simulated"
+    assert len(msgs) == 1 and "ttyUSB9" in msgs[0]
+
+
+def test_facing_near_geometry(museum) -> None:
+    a = museum.artworks[0]
+    pose = a.viewing_pose(1.5)
+    assert a.id in V._facing_near(museum, pose, 2.0)
+    assert a.id not in V._facing_near(museum, pose, 1.0)
+    turned = type(pose)(pose.x_m, pose.y_m, pose.theta_rad + math.pi)
+    assert a.id not in V._facing_near(museum, turned, 2.0)
+
+
+def test_teaching_poses_centre_the_artwork(museum) -> None:
+    from berenson.world.camera import get_camera
+
+    a = museum.artworks[3]
+    poses = V._teaching_poses(museum, a, V.VisitParams())
+    assert poses
+    cam = get_camera(museum)
+    truth = [t for t in cam.frame(poses[0]).truth if t.artwork_id == a.id]
+    assert truth and abs(truth[0].centre_px[0] - 160) < 40
+
+
+@pytest.mark.parametrize(
+    "kw, field",
+    [
+        ({"visit_s": 0}, "visit_s"),
+        ({"fill_fraction": 1.5}, "fill_fraction"),
+        ({"teach_distances_m": ()}, "teach_distances_m"),
+    ],
+)
+def test_params_validated(kw: dict, field: str) -> None:
+    with pytest.raises(ValueError, match=field):
+        V.VisitParams(**kw)
+
+
+def test_report_files(result, tmp_path) -> None:
+    import json
+
+    from berenson.experiments.visit_report import write_report
+
+    files = write_report(result, tmp_path / "rep")
+    for p in files.values():
+        assert p.exists() and p.stat().st_size > 0
+    summary = json.loads(files["summary"].read_text())
+    assert summary["collisions"] == 0
+    html = files["html"].read_text()
+    assert "map.png" in html and "timeline.png" in html and "snapshot_0.png" in html
+
+
+def _scenario(museum, value: str, *, explore: bool = False):
+    """The robot 4 m from one taught artwork, seeing it 20 degrees to the right."""
+    from dataclasses import replace
+
+    from berenson.body.robot import Pose
+    from berenson.motor.controller import MotorParams
+
+    a = museum.artworks[3]
+    vp = a.viewing_pose(4.0)
+    start = Pose(vp.x_m, vp.y_m, vp.theta_rad + math.radians(20))
+    motor = replace(MotorParams(), use_route=False, use_exploration=explore)
+    p = V.VisitParams(
+        visit_s=15.0,
+        vision_hz=5.0,
+        teach_offsets_m=(0.0,),
+        neutral_views=6,
+        snapshots=0,
+        motor=motor,
+    )
+    r = V.run_visit(p, museum=museum, rng=2, start=start, judgements={a.id: value})
+    end = r.trajectory[-1]
+    d = a.centre_xy - end[:2]
+    bearing = (math.atan2(d[1], d[0]) - end[2] + math.pi) % (2 * math.pi) - math.pi
+    return r, float(np.hypot(*d)), math.degrees(bearing)
+
+
+def test_liked_artwork_is_approached(museum) -> None:
+    r, dist, bearing = _scenario(museum, "positive")
+    assert dist < 3.0 and abs(bearing) < 20  # went to it and faces it
+    assert r.summary["collisions"] == 0
+    assert r.summary["expressions_shown"]["joy"] > 0
+    # Control: the same start with a neutral artwork drives straight past it.
+    _, dist_n, bearing_n = _scenario(museum, "neutral")
+    assert abs(bearing_n) > 45 or dist_n > 3.5
+
+
+def test_disliked_artwork_is_turned_from(museum) -> None:
+    r, dist, _ = _scenario(museum, "negative", explore=True)
+    assert r.summary["time_near_s"][museum.artworks[3].id] == 0.0
+    assert dist > 4.0
+    assert r.summary["expressions_shown"]["sadness"] > 0

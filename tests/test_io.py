@@ -1,0 +1,123 @@
+"""Safe file I/O: atomic writes keep the previous file on failure; clear image read errors."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pytest
+
+from berenson.errors import BerensonError
+from berenson.io import atomic_open, is_image_path, read_image, write_image, write_json, write_text
+
+
+def _listing(folder: Path) -> list[str]:
+    return sorted(p.name for p in folder.iterdir())
+
+
+@pytest.mark.parametrize("mode", ["w", "wb"])
+def test_exception_inside_atomic_open_keeps_previous_file(tmp_path, mode):
+    target = tmp_path / "out.dat"
+    target.write_bytes(b"previous contents\n")
+    with pytest.raises(RuntimeError, match="crash"):
+        with atomic_open(target, mode) as fh:
+            fh.write("partial" if mode == "w" else b"partial")
+            raise RuntimeError("crash while writing")
+    assert target.read_bytes() == b"previous contents\n"
+    assert _listing(tmp_path) == ["out.dat"]  # no temporary file left behind
+
+
+def test_keyboard_interrupt_inside_atomic_open_keeps_previous_file(tmp_path):
+    target = tmp_path / "out.json"
+    target.write_text("{}")
+    with pytest.raises(KeyboardInterrupt):
+        with atomic_open(target) as fh:
+            fh.write("{")
+            raise KeyboardInterrupt
+    assert target.read_text() == "{}" and _listing(tmp_path) == ["out.json"]
+
+
+def test_failed_json_serialisation_keeps_previous_file(tmp_path):
+    target = tmp_path / "r.json"
+    write_json(target, {"a": 1})
+    with pytest.raises(TypeError):
+        write_json(target, {"a": object()})
+    assert json.loads(target.read_text()) == {"a": 1}
+    assert _listing(tmp_path) == ["r.json"]
+
+
+def test_successful_write_replaces_and_creates_folders(tmp_path):
+    target = tmp_path / "deep" / "er" / "x.txt"
+    write_text(target, "one")
+    write_text(target, "two")
+    assert target.read_text() == "two" and _listing(target.parent) == ["x.txt"]
+
+
+def test_write_json_handles_numpy_and_paths(tmp_path):
+    write_json(tmp_path / "a.json", {"i": np.int64(3), "f": np.float32(0.5), "a": np.arange(3),
+                                     "p": Path("x/y")})  # fmt: skip
+    assert json.loads((tmp_path / "a.json").read_text()) == {"i": 3, "f": 0.5, "a": [0, 1, 2], "p": "x/y"}
+
+
+def test_atomic_open_is_write_only(tmp_path):
+    with pytest.raises(ValueError):
+        with atomic_open(tmp_path / "x", "r"):
+            pass
+
+
+def test_atomic_open_into_unwritable_place(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    with pytest.raises(BerensonError, match="file"):
+        with atomic_open(blocker / "sub" / "x.txt") as fh:
+            fh.write("never")
+
+
+def test_image_round_trip(tmp_path):
+    img = (np.arange(240 * 320) % 256).astype(np.uint8).reshape(240, 320)
+    write_image(tmp_path / "a.png", img)
+    np.testing.assert_array_equal(read_image(tmp_path / "a.png"), img)
+    assert is_image_path("A.PNG") and not is_image_path("a.csv")
+
+
+@pytest.fixture
+def png(tmp_path) -> Path:
+    p = tmp_path / "ok.png"
+    cv2.imwrite(str(p), np.random.default_rng(0).integers(0, 256, (60, 80), dtype=np.uint8))
+    return p
+
+
+@pytest.mark.parametrize(
+    "case,message",
+    [("missing", "no such file"), ("directory", "folder"), ("empty", "empty"),
+     ("text", "not an image"), ("truncated_png", "truncated"), ("truncated_jpg", "truncated"),
+     ("garbage_png", "truncated or corrupt")],
+)  # fmt: skip
+def test_read_image_errors(tmp_path, png, case, message):
+    p = tmp_path / f"{case}.png"
+    if case == "directory":
+        p.mkdir()
+    elif case == "empty":
+        p.write_bytes(b"")
+    elif case == "text":
+        p.write_text("hello\n")
+    elif case == "truncated_png":
+        p.write_bytes(png.read_bytes()[: png.stat().st_size // 2])
+    elif case == "truncated_jpg":
+        ok, buf = cv2.imencode(".jpg", cv2.imread(str(png)))
+        p.write_bytes(buf.tobytes()[: len(buf) // 2])
+    elif case == "garbage_png":
+        p.write_bytes(b"\x89PNG\r\n\x1a\n" + b"\x00" * 100)
+    with pytest.raises(BerensonError, match=message) as ei:
+        read_image(p)
+    assert ei.value.path == p and p.name in str(ei.value)
+
+
+def test_read_image_etc_hostname():
+    host = Path("/etc/hostname")
+    if not host.is_file() or host.stat().st_size == 0:
+        pytest.skip("/etc/hostname missing or empty here")
+    with pytest.raises(BerensonError, match="not an image"):
+        read_image(host)

@@ -1,0 +1,203 @@
+"""Vision front end: resampling, focus points (5 central / 15), inhibition, log-polar views."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from berenson.vision.frontend import FrontEnd, FrontEndParams, extract_views
+
+
+def _images():
+    import importlib.util
+    import sys
+
+    name = "berenson_tests_images"
+    if name not in sys.modules:
+        path = Path(__file__).resolve().parents[1] / "_images.py"
+        spec = importlib.util.spec_from_file_location(name, path)
+        mod = importlib.util.module_from_spec(spec)
+        sys.modules[name] = mod
+        spec.loader.exec_module(mod)
+    return sys.modules[name]
+
+
+IM = _images()
+
+
+def test_seed_defaults():
+    p = FrontEndParams()
+    assert (p.width_px, p.height_px) == (320, 240)
+    assert (p.dog_sigma1_px, p.dog_sigma2_px) == (2.0, 4.0)
+    assert p.inhibition_radius_px == 20.0 and p.view_radius_px == 60.0
+    assert (p.n_rings, p.n_angles, p.n_view) == (20, 20, 400)
+    assert (p.n_learn, p.n_test) == (5, 15)
+
+
+@pytest.mark.parametrize(
+    "kw,field",
+    [({"width_px": 0}, "width_px"), ({"inhibition_radius_px": -1.0}, "inhibition_radius_px"),
+     ({"dog_sigma2_px": 1.0}, "dog_sigma2_px"), ({"min_radius_px": 70.0}, "min_radius_px"),
+     ({"view_source": "rgb"}, "view_source"), ({"view_blur_px": -1.0}, "view_blur_px"),
+     ({"n_test": 0}, "n_test")],
+)  # fmt: skip
+def test_params_validated(kw, field):
+    with pytest.raises(ValueError, match=field):
+        FrontEndParams(**kw)
+
+
+@pytest.mark.parametrize("w,h", [(640, 480), (160, 120), (320, 240), (451, 300)])
+def test_resampling_to_320x240_and_scale(w, h):
+    frame, scale = FrontEnd().prepare(np.zeros((h, w), np.uint8))
+    assert frame.shape == (240, 320) and frame.dtype == np.float32
+    np.testing.assert_allclose(scale, [320 / w, 240 / h])
+    v = extract_views(np.zeros((h, w), np.uint8))
+    np.testing.assert_allclose(v.scale, [320 / w, 240 / h])
+
+
+def test_colour_and_float_images_are_accepted():
+    rgb = np.dstack([IM.textured()] * 3)
+    g = extract_views(IM.textured())
+    c = extract_views(rgb)
+    f = extract_views(IM.textured().astype(np.float64) / 255.0)
+    np.testing.assert_allclose(c.points, g.points)
+    np.testing.assert_allclose(f.points, g.points)
+
+
+def test_bad_image_shape_raises():
+    with pytest.raises(ValueError):
+        FrontEnd().prepare(np.zeros(10))
+
+
+def test_learning_mode_takes_five_central_points():
+    p = FrontEndParams()
+    v = extract_views(IM.textured(), learning=True)
+    assert len(v) == 5
+    cx, cy = (p.width_px - 1) / 2, (p.height_px - 1) / 2
+    assert np.all(np.abs(v.points[:, 0] - cx) <= p.central_half_width_px)
+    assert np.all(np.abs(v.points[:, 1] - cy) <= p.central_half_height_px)
+    # the full image has more salient points outside the box: they were excluded
+    t = extract_views(IM.textured(), n_points=200)
+    outside = (np.abs(t.points[:, 0] - cx) > p.central_half_width_px) | (
+        np.abs(t.points[:, 1] - cy) > p.central_half_height_px
+    )
+    assert outside.any()
+
+
+def test_test_mode_takes_fifteen_points_in_decreasing_saliency():
+    v = extract_views(IM.textured())
+    assert len(v) == 15
+    assert np.all(np.diff(v.saliency) <= 0)
+    assert v.views.shape == (15, 400) and v.views.dtype == np.float32
+
+
+def test_central_box_option_is_respected():
+    p = FrontEndParams(central_half_width_px=30.0, central_half_height_px=20.0)
+    v = extract_views(IM.textured(), learning=True, params=p)
+    assert len(v) >= 1
+    assert np.all(np.abs(v.points[:, 0] - 159.5) <= 30) and np.all(np.abs(v.points[:, 1] - 119.5) <= 20)
+
+
+def _min_pair_distance(points: np.ndarray) -> float:
+    d = np.hypot(*(points[:, None, :] - points[None, :, :]).transpose(2, 0, 1))
+    d[np.diag_indices(len(points))] = np.inf
+    return float(d.min())
+
+
+@pytest.mark.parametrize("radius", [20.0, 35.0])
+def test_inhibition_radius_between_any_two_points(radius):
+    p = FrontEndParams(inhibition_radius_px=radius)
+    v = extract_views(IM.textured(), n_points=200, params=p)
+    assert len(v) > 15
+    assert _min_pair_distance(v.points) > radius
+
+
+@settings(max_examples=15, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1))
+def test_views_and_inhibition_on_random_images(seed):
+    img = np.random.default_rng(seed).integers(0, 256, (120, 160), dtype=np.uint8)
+    img = cv2.GaussianBlur(img, (0, 0), 1.5)
+    v = extract_views(img, n_points=40)
+    assert 1 <= len(v) <= 40
+    assert v.views.shape == (len(v), 400)
+    assert v.views.min() >= 0.0 and v.views.max() <= 1.0
+    if len(v) > 1:
+        assert _min_pair_distance(v.points) > 20.0
+    assert np.all((v.points >= 0) & (v.points < [320, 240]))
+
+
+def test_blank_image_has_no_focus_point():
+    v = extract_views(np.full((240, 320), 77, np.uint8))
+    assert len(v) == 0 and v.views.shape == (0, 400)
+
+
+def test_views_span_zero_to_one():
+    v = extract_views(IM.textured())
+    np.testing.assert_allclose(v.views.min(axis=1), 0.0, atol=1e-6)
+    np.testing.assert_allclose(v.views.max(axis=1), 1.0, atol=1e-6)
+
+
+@pytest.mark.parametrize("dx,dy", [(40, 20), (-50, -30), (17, -9)])
+def test_translated_image_translates_focus_points_and_keeps_views(dx, dy):
+    a = extract_views(IM.scene("cameraman", 160, 120))
+    b = extract_views(IM.scene("cameraman", 160 + dx, 120 + dy))
+    assert len(a) == len(b) == 15
+    np.testing.assert_allclose(b.points, a.points + [dx, dy])
+    np.testing.assert_allclose(b.saliency, a.saliency, rtol=1e-4)
+    np.testing.assert_allclose(b.views, a.views, atol=2e-3)
+
+
+def test_scaled_image_keeps_focus_points_in_frame_pixels():
+    small = IM.scene("coins", 160, 120)
+    big = cv2.resize(small, (640, 480), interpolation=cv2.INTER_LINEAR)
+    a, b = extract_views(small), extract_views(big)
+    # the same frame after resampling: the strongest points agree within a couple of pixels
+    d = np.hypot(*(a.points[:5, None, :] - b.points[None, :, :]).transpose(2, 0, 1)).min(axis=1)
+    assert np.all(d <= 3.0)
+
+
+def test_gray_view_source_option():
+    g = extract_views(IM.textured(), params=FrontEndParams(view_source="gray"))
+    d = extract_views(IM.textured())
+    np.testing.assert_array_equal(g.points, d.points)
+    assert not np.allclose(g.views, d.views)
+
+
+@pytest.mark.parametrize("which", ["textured", "coins"])
+def test_extraction_is_deterministic(which):
+    """Same image, same bits: repeated extractions agree exactly (the gradient included)."""
+    img = IM.textured() if which == "textured" else IM.scene("coins", 170, 130)
+    fe = FrontEnd()
+    first = fe.extract(img)
+    frame, _ = fe.prepare(img)
+    grad = fe.gradient(frame)
+    for _ in range(20):
+        again = fe.extract(img)
+        np.testing.assert_array_equal(again.points, first.points)
+        np.testing.assert_array_equal(again.views, first.views)
+        np.testing.assert_array_equal(fe.gradient(frame.copy()), grad)
+
+
+def _at_offset(a: np.ndarray, offset: int) -> np.ndarray:
+    """A copy of ``a`` starting ``offset`` bytes into a fresh buffer (another alignment)."""
+    buf = np.zeros(a.nbytes + 64, np.uint8)
+    v = np.frombuffer(buf.data, dtype=a.dtype, count=a.size, offset=offset).reshape(a.shape)
+    v[...] = a
+    return v
+
+
+def test_gradient_does_not_depend_on_memory_alignment():
+    """Same frame, same gradient bits, wherever the frame lies in memory (determinism)."""
+    fe = FrontEnd()
+    frame, _ = fe.prepare(IM.scene("coins", 170, 130))
+    grads = [fe.gradient(_at_offset(frame, off)) for off in range(0, 36, 4)]
+    for off, g in zip(range(0, 36, 4), grads, strict=True):
+        np.testing.assert_array_equal(g, grads[0], err_msg=f"byte offset {off}")
+    gx = cv2.Sobel(frame, cv2.CV_32F, 1, 0, ksize=3)
+    gy = cv2.Sobel(frame, cv2.CV_32F, 0, 1, ksize=3)
+    np.testing.assert_allclose(grads[0], np.hypot(gx, gy), rtol=1e-6)
