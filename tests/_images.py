@@ -1,10 +1,9 @@
 """Built-in test images: skimage.data crops pasted on a plain background at known centres.
 
-Load it from a test module with :func:`load` (tests run with ``--import-mode=importlib``, so
-``tests/`` is not importable as a package)::
-
-    images = load()
-    img = images.scene("cameraman", 200, 140)
+Tests run with ``--import-mode=importlib``, so ``tests/`` is not a package: each test module
+loads this file with ``importlib.util.spec_from_file_location`` under the name
+``berenson_tests_images`` (see ``_images()`` in the test modules), then e.g.
+``IM.scene("cameraman", 200, 140)``.
 
 A tiny annotated set (PNG files plus ``learn.csv`` / ``test.csv``) is written by
 :func:`write_toy_set`; nothing is copied from the shared data.
@@ -13,8 +12,6 @@ A tiny annotated set (PNG files plus ``learn.csv`` / ``test.csv``) is written by
 from __future__ import annotations
 
 import csv
-import importlib.util
-import sys
 from functools import cache
 from pathlib import Path
 
@@ -27,17 +24,6 @@ BACKGROUND = 128
 TOY_VALUES = {"cameraman": "positive", "coins": "negative"}
 # (dx, dy) displacements of the test scenes from the frame centre (160, 120)
 TEST_SHIFTS = ((0, 0), (40, 20), (-50, -30), (30, -40))
-
-
-def load():
-    """This module, imported once under a private name (for ``--import-mode=importlib``)."""
-    name = "berenson_tests_images"
-    if name not in sys.modules:
-        spec = importlib.util.spec_from_file_location(name, Path(__file__))
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules[name] = mod
-        spec.loader.exec_module(mod)
-    return sys.modules[name]
 
 
 @cache
@@ -86,7 +72,12 @@ def textured(size: tuple[int, int] = (320, 240)) -> np.ndarray:
     return cv2.resize(data.camera(), size, interpolation=cv2.INTER_AREA)
 
 
-def write_csv(path: Path, rows: list[dict], *, header: tuple[str, ...] = ("image", "label", "x", "y", "object")) -> Path:
+def write_csv(
+    path: Path,
+    rows: list[dict],
+    *,
+    header: tuple[str, ...] = ("image", "label", "x", "y", "object"),
+) -> Path:
     """Write an annotation CSV (rows are dicts keyed by header names)."""
     with open(path, "w", newline="", encoding="utf-8") as fh:
         w = csv.DictWriter(fh, fieldnames=list(header))
@@ -119,7 +110,15 @@ def write_toy_set(folder: Path) -> dict[str, Path]:
         for k, (dx, dy) in enumerate(TEST_SHIFTS):
             fname = f"{name}_t{k}.png"
             cv2.imwrite(str(folder / "img" / fname), scene(name, 160 + dx, 120 + dy))
-            test.append({"image": f"img/{fname}", "label": value, "x": 160 + dx, "y": 120 + dy, "object": name})
+            test.append(
+                {
+                    "image": f"img/{fname}",
+                    "label": value,
+                    "x": 160 + dx,
+                    "y": 120 + dy,
+                    "object": name,
+                }
+            )
         fname = f"{name}_t_big.png"
         cv2.imwrite(str(folder / "img" / fname), scene(_big(name), 420, 200, size=(640, 480)))
         test.append({"image": f"img/{fname}", "label": value, "x": 420, "y": 200, "object": name})

@@ -58,7 +58,12 @@ def test_successful_write_replaces_and_creates_folders(tmp_path):
 def test_write_json_handles_numpy_and_paths(tmp_path):
     write_json(tmp_path / "a.json", {"i": np.int64(3), "f": np.float32(0.5), "a": np.arange(3),
                                      "p": Path("x/y")})  # fmt: skip
-    assert json.loads((tmp_path / "a.json").read_text()) == {"i": 3, "f": 0.5, "a": [0, 1, 2], "p": "x/y"}
+    assert json.loads((tmp_path / "a.json").read_text()) == {
+        "i": 3,
+        "f": 0.5,
+        "a": [0, 1, 2],
+        "p": "x/y",
+    }
 
 
 def test_atomic_open_is_write_only(tmp_path):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import zlib
 from pathlib import Path
 from typing import Any
 
@@ -22,7 +23,7 @@ def value_colour(label: str | None, labels: tuple[str, ...] = ()) -> str:
     if label in VALUE_COLOURS:
         return VALUE_COLOURS[label]
     others = [lab for lab in labels if lab not in VALUE_COLOURS]
-    i = others.index(label) if label in others else abs(hash(label))
+    i = others.index(label) if label in others else zlib.crc32(label.encode("utf-8"))
     return _EXTRA[i % len(_EXTRA)]
 
 

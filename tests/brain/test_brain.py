@@ -97,9 +97,10 @@ def test_value_learned_for_each_view():
     np.testing.assert_allclose(w, np.tile([0.0, 0.3, 0.3e-4], (5, 1)), rtol=1e-12)
 
 
+@pytest.mark.parametrize("field", ["separable", "joint"])
 @pytest.mark.parametrize("obj", ["cameraman", "coins"])
-def test_translated_input_translates_the_position(obj):
-    b = _toy_brain()
+def test_translated_input_translates_the_position(obj, field):
+    b = _toy_brain(BrainParams(where=WhereParams(field=field)))
     ref = b.answer(IM.scene(obj, 160, 120))
     assert ref.position is not None
     for dx, dy in [(40, 20), (-50, -30), (30, -40), (-16, 32)]:
@@ -109,7 +110,9 @@ def test_translated_input_translates_the_position(obj):
         assert abs(moved[0] - dx) <= NEURON_PX + 1e-9, (dx, dy, moved)
         assert abs(moved[1] - dy) <= NEURON_PX + 1e-9, (dx, dy, moved)
         # and the estimate is the true centre within one neuron and a half
-        assert np.hypot(ans.position[0] - 160 - dx, ans.position[1] - 120 - dy) <= 1.5 * NEURON_PX * np.sqrt(2)
+        assert np.hypot(
+            ans.position[0] - 160 - dx, ans.position[1] - 120 - dy
+        ) <= 1.5 * NEURON_PX * np.sqrt(2)
 
 
 def test_rolled_image_translates_the_position():
@@ -250,3 +253,26 @@ def test_recycled_neurons_forget_their_associations():
     # all five neurons recycled for the coins: their value is b only
     np.testing.assert_allclose(b.values.weights_[:5, 0], 0.0)
     np.testing.assert_allclose(b.values.weights_[:5, 1], 0.3)
+
+
+@pytest.mark.parametrize("centre", [None, (150.0, 100.0)])
+def test_theta_l_stores_the_learned_position(centre):
+    """One teaching image: theta_L of each new neuron is eps1 * theta(position as if the object
+    were centred), i.e. dW = eps1 VF (theta - theta_L) from zero with VF = 1."""
+    b = Brain(labels=("a",))
+    img = IM.scene("cameraman", 150, 100) if centre else IM.scene("cameraman", 160, 120)
+    views = b.frontend.extract(img, learning=True)
+    b.learn(img, "a", centre=centre)
+    cx, cy = centre or (159.5, 119.5)
+    rel_x = views.points[:, 0] - cx + 159.5
+    rel_y = views.points[:, 1] - cy + 119.5
+    np.testing.assert_allclose(b.theta_lx.weights_[:5], 0.3 * b.code_x.encode(rel_x), rtol=1e-12)
+    np.testing.assert_allclose(b.theta_ly.weights_[:5], 0.3 * b.code_y.encode(rel_y), rtol=1e-12)
+    # tested on the same image, the learned views vote for the object's centre
+    a = b.answer(img)
+    same = np.flatnonzero(
+        (a.points[:, None, :] == views.points[None, :, :]).all(axis=2).any(axis=1)
+    )
+    assert len(same) >= 3 and np.all(a.neurons[same] >= 0)
+    truth = np.array(centre or (160.0, 120.0))
+    assert np.all(np.abs(a.votes[same] - truth) <= NEURON_PX)

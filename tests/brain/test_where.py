@@ -10,9 +10,9 @@ from berenson.brain.where import (
     centre_index,
     compete,
     decide,
+    decide_joint,
     integrate,
     normalise,
-    position_on_axis,
 )
 from berenson.neural.population_code import bump
 
@@ -141,14 +141,50 @@ def test_decide_wraps_votes_around_the_border():
     assert flat.activity == pytest.approx(np.exp(-(0.4**2) / 8), rel=1e-9)
 
 
-def test_position_on_axis_for_a_given_value():
-    centres, values = _fig6()
-    assert position_on_axis(centres, values, 1, M, _params(2.0), "nm") == 15
-    assert position_on_axis(centres, values, 0, M, _params(2.0), "nm") == 45
+MY = 45
+
+
+def _joint_params(a: float) -> WhereParams:
+    return WhereParams(m_x=M, m_y=MY, sigma=2.0, normalisation_a=a, field="joint")
+
+
+@pytest.mark.parametrize("a", [0.5, 2.0])
+def test_fig6_joint_field(a):
+    """The same example on the 2-D field: pentagon at (15, 10), triangle at (45, 30)."""
+    cx, values = _fig6()
+    cy = np.where(cx == 15.0, 10.0, 30.0)
+    om = decide_joint(cx, cy, values, M, MY, _joint_params(a), "om")
+    nm = decide_joint(cx, cy, values, M, MY, _joint_params(a), "nm")
+    assert (om.label_index, om.position_index) == (1, (15, 10))
+    assert om.activity == pytest.approx(4.5, abs=1e-9)
+    assert (nm.label_index, nm.position_index) == (0, (45, 30))
+    assert nm.activity == pytest.approx(3.0 / (3.0 + a), abs=1e-9)
+    assert nm.competition[1, 10, 15] == pytest.approx(3.0 / (5.0 + a), abs=1e-9)
+    assert om.pvi.shape == nm.competition.shape == (2, MY, M)
+
+
+def test_joint_field_keeps_heights_apart():
+    """Same column, two heights: a negative cluster low, a positive pair high. The joint
+    field finds the positive pair where it is; its separable y field also sees the others."""
+    cx = np.array([20.0] * 5)
+    cy = np.array([5.0, 5.0, 35.0, 35.0, 35.0])
+    values = np.array([[1.0, 0.0]] * 2 + [[0.0, 1.0]] * 3)
+    res = decide_joint(cx, cy, values, M, MY, _joint_params(1.0), "nm")
+    assert (res.label_index, res.position_index) == (1, (20, 35))
+    assert res.activity == pytest.approx(3.0 / 4.0, abs=1e-9)
+    assert res.competition[0, 5, 20] == pytest.approx(2.0 / 3.0, abs=1e-9)
+
+
+def test_joint_without_votes():
+    res = decide_joint(
+        np.array([np.nan]), np.array([3.0]), np.ones((1, 2)), M, MY, _joint_params(1.0)
+    )
+    assert res.label_index == -1 and res.position_index == (-1, -1) and res.activity == 0.0
 
 
 @pytest.mark.parametrize("kw,field", [({"m_x": 1}, "m_x"), ({"sigma": 0.0}, "sigma"),
-                                      ({"normalisation_a": -1.0}, "normalisation_a")])  # fmt: skip
+                                      ({"normalisation_a": -1.0}, "normalisation_a"),
+                                      ({"field": "both"}, "field")])  # fmt: skip
 def test_params_validated(kw, field):
     with pytest.raises(ValueError, match=field):
         WhereParams(**kw)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import sys
 
 import pytest
 
@@ -12,7 +13,9 @@ from berenson.cli import main
 
 def _need_vision_bench() -> None:
     if importlib.util.find_spec("berenson.bench.vision") is None:
-        pytest.skip("berenson.bench.vision is not written yet (listed in bench.AREAS; the lead's part)")
+        pytest.skip(
+            "berenson.bench.vision is not written yet (listed in bench.AREAS; the lead's part)"
+        )
 
 
 def test_list_shows_vision(capsys):
@@ -21,8 +24,10 @@ def test_list_shows_vision(capsys):
     assert "vision" in capsys.readouterr().out.split()
 
 
-def test_quick_vision_bench_json(tmp_path, capsys):
+def test_quick_vision_bench_json(tmp_path, capsys, monkeypatch):
+    """Without artlib (hidden here: its FuzzyART takes minutes even in --quick)."""
     _need_vision_bench()
+    monkeypatch.setitem(sys.modules, "artlib", None)
     out = tmp_path / "bench.json"
     assert main(["bench", "--quick", "--only", "vision", "--json", str(out)]) == 0
     d = json.loads(out.read_text())
@@ -30,6 +35,7 @@ def test_quick_vision_bench_json(tmp_path, capsys):
         assert isinstance(d[key], int | float) and d[key] > 0, key
         assert d["vision"][key] == d[key]
     assert "machine" in d
+    assert "artlib_fuzzyart_learn_per_s" not in d and "artlib" in d
     assert "frames_per_s" in capsys.readouterr().out
 
 

@@ -58,13 +58,17 @@ def _run(argv: list[str], capsys) -> tuple[int, str, str]:
 # -- end to end --------------------------------------------------------------------------------
 def test_learn_writes_a_brain_and_json(toy, tmp_path, capsys):
     out, info = tmp_path / "b.npz", tmp_path / "learn.json"
-    rc, stdout, err = _run(["learn", str(toy["learn"]), "-o", str(out), "--json", str(info)], capsys)
+    rc, stdout, err = _run(
+        ["learn", str(toy["learn"]), "-o", str(out), "--json", str(info)], capsys
+    )
     assert rc == 0 and err == ""
     assert "learned 6 images" in stdout
     b = Brain.load(out)
     assert b.labels == ("positive", "negative", "neutral", "surprise") and b.n_learned_ == 6
     d = json.loads(info.read_text())
-    assert d["images"] == 6 and d["neurons"] == b.n_neurons and d["model"] == "nm" and d["seed"] == 0
+    assert (
+        d["images"] == 6 and d["neurons"] == b.n_neurons and d["model"] == "nm" and d["seed"] == 0
+    )
 
 
 def test_learn_options_reach_the_brain(toy, tmp_path, capsys):
@@ -75,12 +79,22 @@ def test_learn_options_reach_the_brain(toy, tmp_path, capsys):
     assert rc == 0
     b = Brain.load(out)
     assert b.labels == ("negative", "positive") and b.params.model == "om"
-    assert b.params.where.normalisation_a == 0.7 and b.params.where.sigma == 3.0 and b.params.eps1 == 0.6
+    assert (
+        b.params.where.normalisation_a == 0.7
+        and b.params.where.sigma == 3.0
+        and b.params.eps1 == 0.6
+    )
 
 
 def test_same_seed_same_brain(toy, tmp_path, capsys):
     for name in ("a", "b"):
-        assert _run(["learn", str(toy["learn"]), "-o", str(tmp_path / f"{name}.npz"), "--seed", "5"], capsys)[0] == 0
+        assert (
+            _run(
+                ["learn", str(toy["learn"]), "-o", str(tmp_path / f"{name}.npz"), "--seed", "5"],
+                capsys,
+            )[0]
+            == 0
+        )
     a, b = Brain.load(tmp_path / "a.npz"), Brain.load(tmp_path / "b.npz")
     np.testing.assert_array_equal(a.saw.weights_, b.saw.weights_)
     np.testing.assert_array_equal(a.values.weights_, b.values.weights_)
@@ -104,7 +118,12 @@ def test_test_prints_a_table_and_writes_json(toy, brain_file, tmp_path, capsys):
 
 def test_test_model_option_overrides_the_brain(toy, brain_file, tmp_path, capsys):
     out = tmp_path / "r.json"
-    assert _run(["test", str(brain_file), str(toy["test"]), "--model", "om", "--json", str(out)], capsys)[0] == 0
+    assert (
+        _run(
+            ["test", str(brain_file), str(toy["test"]), "--model", "om", "--json", str(out)], capsys
+        )[0]
+        == 0
+    )
     assert json.loads(out.read_text())["model"] == "om"
 
 
@@ -139,7 +158,13 @@ def test_tolerance_changes_located_counts_monotonically(toy, brain_file, tmp_pat
     located, label = [], []
     for tol in ("0", "3", "6", "10", "30", "500"):
         out = tmp_path / f"t{tol}.json"
-        assert _run(["test", str(brain_file), str(toy["test"]), "--tolerance", tol, "--json", str(out)], capsys)[0] == 0
+        assert (
+            _run(
+                ["test", str(brain_file), str(toy["test"]), "--tolerance", tol, "--json", str(out)],
+                capsys,
+            )[0]
+            == 0
+        )
         d = json.loads(out.read_text())
         located.append(d["located_accuracy"])
         label.append(d["label_accuracy"])
@@ -198,7 +223,7 @@ def _bad_csv(toy: dict[str, Path], case: str, tmp_path: Path) -> Path:
 def _outputs(tmp_path: Path, brain_file: Path) -> dict[Path, bytes]:
     """Existing output files, to check that a failed run leaves them byte-identical."""
     b, j = tmp_path / "out.npz", tmp_path / "out.json"
-    b.write_bytes(brain_file.read_bytes())
+    b.write_bytes(b"a brain from an earlier run\n")  # distinct from any brain learned here
     j.write_text('{"earlier": "results"}\n')
     return {b: b.read_bytes(), j: j.read_bytes()}
 

@@ -33,7 +33,10 @@ def _csv(folder: Path, text: str, name: str = "set.csv") -> Path:
 
 
 def test_reads_rows_relative_to_the_csv(folder):
-    p = _csv(folder, "image,label,x,y,object,day\nimg/a.png,positive,,,vase,1\nimg/b.png,cat, 10 ,20.5,,2\n")
+    p = _csv(
+        folder,
+        "image,label,x,y,object,day\nimg/a.png,positive,,,vase,1\nimg/b.png,cat, 10 ,20.5,,2\n",
+    )
     rows = read_annotations(p)
     assert [r.image for r in rows] == [folder / "img" / "a.png", folder / "img" / "b.png"]
     assert rows[0].centre is None and rows[1].centre == (10.0, 20.5)
@@ -109,7 +112,9 @@ def test_centre_outside_the_image(folder):
     assert load_row_image(rows[0], p).shape == (240, 320)
     assert load_row_image(rows[2], p).shape == (480, 640)
     for r in (rows[1], rows[3]):
-        with pytest.raises(BerensonError, match=rf"line {r.line}: centre .* outside the 320x240 image"):
+        with pytest.raises(
+            BerensonError, match=rf"line {r.line}: centre .* outside the 320x240 image"
+        ):
             load_row_image(r, p)
 
 
@@ -136,3 +141,20 @@ def test_check_labels(folder):
     check_labels(rows[:1], ("positive", "negative"), p)
     with pytest.raises(BerensonError, match="line 3: label 'joyful' is out of range"):
         check_labels(rows, ("positive", "negative"), p)
+
+
+def test_unreadable_image(folder):
+    """chmod 000: skipped where the user can read it anyway (root)."""
+    import os
+
+    p = folder / "img" / "locked.png"
+    p.write_bytes((folder / "img" / "a.png").read_bytes())
+    p.chmod(0)
+    try:
+        if os.access(p, os.R_OK):
+            pytest.skip("running as a user who can read mode-000 files (root)")
+        csv = _csv(folder, "image,label,x,y\nimg/locked.png,positive,,\n")
+        with pytest.raises(BerensonError, match=r"line 2: .*locked\.png.*cannot read"):
+            list(iter_images(read_annotations(csv), csv))
+    finally:
+        p.chmod(0o644)

@@ -129,8 +129,10 @@ def test_shipped_builtin_study_shape_and_reproducibility():
     } == {1}
     rebuilt = ds.build_builtin()
     assert rebuilt.lab.samples == data.lab.samples and rebuilt.museum.samples == data.museum.samples
+    # goal points follow the front end's focus points (which may evolve); images and values
+    # are fixed by the annotation seed alone
     assert [(g.image, g.goal) for g in rebuilt.tests] == [(g.image, g.goal) for g in data.tests]
-    np.testing.assert_allclose([g.gx for g in rebuilt.tests], [g.gx for g in data.tests], atol=1e-4)
+    assert all(0 <= g.gx <= 1 and 0 <= g.gy <= 1 and g.tolerance == 0.08 for g in data.tests)
 
 
 def test_goals_are_seeded_focus_points():

@@ -55,7 +55,12 @@ def _r(obj, label_ok, err, tol=30.0):
 
 
 def test_summary_known_answer():
-    res = [_r("vase", True, 10.0), _r("vase", True, 40.0), _r("cat", False, 5.0), _r("cat", True, 20.0)]
+    res = [
+        _r("vase", True, 10.0),
+        _r("vase", True, 40.0),
+        _r("cat", False, 5.0),
+        _r("cat", True, 20.0),
+    ]
     s = Evaluation({"nm": res}, 30.0, 12.5).summary("nm")
     assert s["n"] == 4 and s["label_accuracy"] == 0.75 and s["located_accuracy"] == 0.5
     assert s["label_count"] == 3 and s["located_count"] == 2
@@ -63,7 +68,13 @@ def test_summary_known_answer():
     # errors over the images whose label is right only: 10, 40, 20
     assert s["position_error_mean_px"] == pytest.approx(70 / 3)
     assert s["position_error_sd_px"] == pytest.approx(np.std([10, 40, 20], ddof=1))
-    assert s["per_object"]["vase"] == {"n": 2, "label": 1.0, "located": 0.5, "label_count": 2, "located_count": 1}
+    assert s["per_object"]["vase"] == {
+        "n": 2,
+        "label": 1.0,
+        "located": 0.5,
+        "label_count": 2,
+        "located_count": 1,
+    }
     assert s["per_object"]["cat"]["label"] == 0.5 and s["per_object"]["cat"]["located"] == 0.5
     assert s["test_images_per_s"] == 12.5 and s["tolerance_px"] == 30.0
 
@@ -131,7 +142,9 @@ def test_test_label_unknown_to_the_brain(learned, toy, tmp_path):
 def test_bad_learning_image_stops_before_learning(toy, tmp_path):
     p = tmp_path / "l.csv"
     img = toy["learn"].parent / "img"
-    p.write_text(f"image,label,x,y\n{img / 'coins_l0.png'},negative,,\n{tmp_path / 'gone.png'},positive,,\n")
+    p.write_text(
+        f"image,label,x,y\n{img / 'coins_l0.png'},negative,,\n{tmp_path / 'gone.png'},positive,,\n"
+    )
     with pytest.raises(BerensonError, match=r"l\.csv: line 3: .*gone\.png"):
         learn_brain(read_annotations(p), p, progress=False)
 

@@ -124,7 +124,9 @@ def test_neutral_speedup_scales_the_drift(speedup):
     w0 = base.weights_.copy()
     base.learn_sparse(0, 0.9, target=None)
     fast.learn_sparse(0, 0.9, target=None, neutral_speedup=speedup)
-    ratio = (fast.weights_[0, NEUTRAL] - w0[0, NEUTRAL]) / (base.weights_[0, NEUTRAL] - w0[0, NEUTRAL])
+    ratio = (fast.weights_[0, NEUTRAL] - w0[0, NEUTRAL]) / (
+        base.weights_[0, NEUTRAL] - w0[0, NEUTRAL]
+    )
     assert ratio == pytest.approx(speedup, rel=1e-9)
 
 

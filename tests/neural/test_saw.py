@@ -114,7 +114,11 @@ def test_small_example_boundary_on_explicit_vigilance():
     at = np.array([1.0, 0.0, 0.0, 0.0], dtype=np.float32)  # net = 0.75
     below = np.array([1.0, 2.0**-8, 0.0, 0.0], dtype=np.float32)
     above = np.array([1.0 - 2.0**-8, 0.0, 0.0, 0.0], dtype=np.float32)
-    for x, recruits, vf in ((at, False, 0.0), (below, True, 1.0), (above, False, 1 - (1 - 2**-8) / 4)):
+    for x, recruits, vf in (
+        (at, False, 0.0),
+        (below, True, 1.0),
+        (above, False, 1 - (1 - 2**-8) / 4),
+    ):
         s = SAW(SAWParams(n_inputs=4, eps=0.5))
         s.learn(base, vigilance=0.75)
         step = s.learn(x, vigilance=0.75)
@@ -128,7 +132,9 @@ def test_small_example_boundary_on_explicit_vigilance():
 def test_recognise_below_vigilance_is_minus_one():
     s = _saw()
     s.learn(np.zeros(4))
-    win, vf = s.recognise(np.array([[0.1, 0.1, 0.1, 0.1], [0.5, 0.5, 0.5, 0.5], [1, 0, 0, 0]]), vigilance=0.75)
+    win, vf = s.recognise(
+        np.array([[0.1, 0.1, 0.1, 0.1], [0.5, 0.5, 0.5, 0.5], [1, 0, 0, 0]]), vigilance=0.75
+    )
     np.testing.assert_array_equal(win, [0, -1, -1])  # nets 0.9, 0.5, 0.75 (not > 0.75)
     np.testing.assert_allclose(vf, [0.9, 0.0, 0.0], atol=1e-7)
 

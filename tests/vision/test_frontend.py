@@ -100,7 +100,9 @@ def test_central_box_option_is_respected():
     p = FrontEndParams(central_half_width_px=30.0, central_half_height_px=20.0)
     v = extract_views(IM.textured(), learning=True, params=p)
     assert len(v) >= 1
-    assert np.all(np.abs(v.points[:, 0] - 159.5) <= 30) and np.all(np.abs(v.points[:, 1] - 119.5) <= 20)
+    assert np.all(np.abs(v.points[:, 0] - 159.5) <= 30) and np.all(
+        np.abs(v.points[:, 1] - 119.5) <= 20
+    )
 
 
 def _min_pair_distance(points: np.ndarray) -> float:
@@ -142,14 +144,24 @@ def test_views_span_zero_to_one():
     np.testing.assert_allclose(v.views.max(axis=1), 1.0, atol=1e-6)
 
 
+@pytest.mark.parametrize("source", ["gradient", "gray"])
 @pytest.mark.parametrize("dx,dy", [(40, 20), (-50, -30), (17, -9)])
-def test_translated_image_translates_focus_points_and_keeps_views(dx, dy):
-    a = extract_views(IM.scene("cameraman", 160, 120))
-    b = extract_views(IM.scene("cameraman", 160 + dx, 120 + dy))
+def test_translated_image_translates_focus_points_and_keeps_views(dx, dy, source):
+    p = FrontEndParams(view_source=source)
+    a = extract_views(IM.scene("cameraman", 160, 120), params=p)
+    b = extract_views(IM.scene("cameraman", 160 + dx, 120 + dy), params=p)
     assert len(a) == len(b) == 15
     np.testing.assert_allclose(b.points, a.points + [dx, dy])
     np.testing.assert_allclose(b.saliency, a.saliency, rtol=1e-4)
-    np.testing.assert_allclose(b.views, a.views, atol=2e-3)
+    # views whose disc stays inside both frames are the same views
+    r = p.view_radius_px + 2 * p.view_blur_px + 1
+    inside = np.all((a.points - r >= 0) & (a.points + r <= [319, 239]), axis=1) & np.all(
+        (b.points - r >= 0) & (b.points + r <= [319, 239]), axis=1
+    )
+    if source == "gradient":  # a plain background has no gradient: padding changes nothing
+        inside[:] = True
+    assert inside.sum() >= 3
+    np.testing.assert_allclose(b.views[inside], a.views[inside], atol=2e-3)
 
 
 def test_scaled_image_keeps_focus_points_in_frame_pixels():
@@ -163,7 +175,7 @@ def test_scaled_image_keeps_focus_points_in_frame_pixels():
 
 def test_gray_view_source_option():
     g = extract_views(IM.textured(), params=FrontEndParams(view_source="gray"))
-    d = extract_views(IM.textured())
+    d = extract_views(IM.textured(), params=FrontEndParams(view_source="gradient"))
     np.testing.assert_array_equal(g.points, d.points)
     assert not np.allclose(g.views, d.views)
 

@@ -105,7 +105,7 @@ def bench_vision(quick: bool) -> dict[str, float | int | str]:
         out["artlib"] = "not installed (pip install 'berenson[artlib]')"
         return out
     # FuzzyART on the same views (complement coding by artlib), one online sample at a time
-    n_art = min(n_views, 150 if quick else 400)
+    n_art = min(n_views, 10 if quick else 100)
     art = FuzzyART(rho=0.9, alpha=1e-3, beta=1.0)
     x = np.asarray(views[:n_art], dtype=float)
     art.set_data_bounds(np.zeros(x.shape[1]), np.ones(x.shape[1]))

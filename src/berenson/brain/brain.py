@@ -11,6 +11,7 @@ import dataclasses
 import io
 import json
 import zipfile
+import zlib
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -18,7 +19,7 @@ from typing import Literal
 
 import numpy as np
 
-from berenson.brain.where import Model, WhereParams, centre_index, decide, position_on_axis
+from berenson.brain.where import Model, WhereParams, centre_index, decide, decide_joint
 from berenson.errors import BerensonError
 from berenson.io import atomic_open
 from berenson.neural.lms import LMS, LMSParams
@@ -316,16 +317,29 @@ class Brain:
     def _decide(self, per: _Perception, model: Model) -> Answer:
         w = self.params.where
         values = self._vote_values(per)
-        rx = decide(per.cx, values, w.m_x, w, model)
-        e = rx.label_index
-        if e >= 0:
-            ry_idx = position_on_axis(per.cy, values, e, w.m_y, w, model)
-            ry = decide(per.cy, values, w.m_y, w, model)
-            pos = (float(self.code_x.to_px(rx.position_index)), float(self.code_y.to_px(ry_idx)))
-            label: str | None = self.labels[e]
-            comp_y = ry.competition
+        label: str | None = None
+        pos: tuple[float, float] | None = None
+        if w.field == "joint":
+            rj = decide_joint(per.cx, per.cy, values, w.m_x, w.m_y, w, model)
+            e, activity = rj.label_index, rj.activity
+            comp_x = rj.competition.max(axis=1)  # marginal views of the 2-D field
+            comp_y = rj.competition.max(axis=2)
+            if e >= 0:
+                ix, iy = rj.position_index
+                pos = (float(self.code_x.to_px(ix)), float(self.code_y.to_px(iy)))
         else:
-            pos, label = None, None
+            rx = decide(per.cx, values, w.m_x, w, model)
+            e, activity, comp_x = rx.label_index, rx.activity, rx.competition
+            ry = decide(per.cy, values, w.m_y, w, model)
+            comp_y = ry.competition
+            if e >= 0:
+                iy = int(np.argmax(ry.competition[e]))
+                pos = (float(self.code_x.to_px(rx.position_index)), float(self.code_y.to_px(iy)))
+        if e >= 0:
+            label = self.labels[e]
+        if comp_x.size == 0:
+            comp_x = np.zeros((len(self.labels), w.m_x))
+        if comp_y.size == 0:
             comp_y = np.zeros((len(self.labels), w.m_y))
         k = len(per.views)
         ok = per.ei >= 0
@@ -337,8 +351,8 @@ class Brain:
             label=label,
             label_index=e,
             position=pos,
-            activity=rx.activity,
-            competition=rx.competition if rx.competition.size else np.zeros((len(self.labels), w.m_x)),
+            activity=activity,
+            competition=comp_x,
             competition_y=comp_y,
             points=per.views.points,
             views=per.views.views,
@@ -404,7 +418,7 @@ class Brain:
             if "pickle" in str(exc).lower():
                 raise BerensonError("carries pickled objects; refusing to load it", path=p) from None
             raise BerensonError(f"not a brain file ({exc})", path=p) from None
-        except (zipfile.BadZipFile, EOFError, OSError) as exc:
+        except (zipfile.BadZipFile, zlib.error, EOFError, OSError) as exc:
             raise BerensonError(f"truncated or not a brain file ({exc})", path=p) from None
         if "meta_json" not in arrays:
             raise BerensonError("not a brain file (no metadata)", path=p)

@@ -36,21 +36,34 @@ class WhereParams:
         Neurons across the image width (60: one per camera degree) and height (45: the
         same pixels per neuron on a 240-pixel height).
     sigma : float
-        Standard deviation of the position-integration Gaussian, in neurons.
+        Standard deviation of the position-integration Gaussian, in neurons (1.5 neurons =
+        8 px; the seeds give no value).
     normalisation_a : float
-        The constant A of the normalisation (in votes; a full vote has peak 1).
+        The constant A of the normalisation, in votes of peak 1 (the seeds give no value).
+        A view taught once votes with a value of about 0.3 (eps1), so A = 20 makes a lone
+        vote weigh about 0.3 / 21 against a cluster of n agreeing views' 0.3 n / (n + 20).
+        Chosen on dev scenes: NM fell well below OM for A <= 5 and met or passed it from 20.
     circular : bool
         Wrap the fields around (the seeds' ``Circ``). False drops votes for centres off
         the image instead (an option, not the seeds').
+    field : {"separable", "joint"}
+        ``"separable"`` (the seeds: "the same model is used for the y coordinates"): one
+        competition over x picks the value and x, then the y field of that value gives y.
+        ``"joint"`` (an option): each view votes with a 2-D bump ``G(x) G(y)`` and the
+        normalisation, competition and winner are computed over (value, y, x) at once, so
+        votes from different heights of the same column do not mix.
     """
 
     m_x: int = 60
     m_y: int = 45
-    sigma: float = 2.0
-    normalisation_a: float = 10.0
+    sigma: float = 1.5
+    normalisation_a: float = 20.0
     circular: bool = True
+    field: Literal["separable", "joint"] = "separable"
 
     def __post_init__(self) -> None:
+        if self.field not in ("separable", "joint"):
+            raise ValueError(f"field must be separable or joint, got {self.field!r}")
         if self.m_x < 2 or self.m_y < 2:
             raise ValueError(f"m_x and m_y must be >= 2, got {self.m_x}, {self.m_y}")
         if not self.sigma > 0:
@@ -138,11 +151,41 @@ def decide(
     return WhereResult(pvi, npvi, field, int(e), int(x), float(field[e, x]))
 
 
-def position_on_axis(
-    centres: np.ndarray, values: np.ndarray, label_index: int, m: int, params: WhereParams, model: Model
-) -> int:
-    """Winning neuron on an axis for a value already chosen (used for y given x's winner)."""
-    res = decide(centres, values, m, params, model)
-    if res.label_index < 0:
-        return -1
-    return int(np.argmax(res.competition[label_index]))
+@dataclass
+class JointResult:
+    """Outcome of the joint (2-D) competition."""
+
+    pvi: np.ndarray  # (E, My, Mx)
+    competition: np.ndarray  # (E, My, Mx)
+    label_index: int
+    position_index: tuple[int, int]  # (ix, iy), (-1, -1) when no vote
+    activity: float
+
+
+def decide_joint(
+    cx: np.ndarray,
+    cy: np.ndarray,
+    values: np.ndarray,
+    m_x: int,
+    m_y: int,
+    params: WhereParams,
+    model: Model = "nm",
+) -> JointResult:
+    """The where channel over (value, y, x) at once (``WhereParams.field = "joint"``)."""
+    cx = np.asarray(cx, dtype=float)
+    cy = np.asarray(cy, dtype=float)
+    v = np.asarray(values, dtype=float).reshape(len(cx), -1)
+    ok = ~(np.isnan(cx) | np.isnan(cy))
+    gx = bump(cx[ok], m_x, params.sigma, circular=params.circular)  # (k, Mx)
+    gy = bump(cy[ok], m_y, params.sigma, circular=params.circular)  # (k, My)
+    pvi = np.einsum("ke,ky,kx->eyx", v[ok], gy, gx)
+    support = np.einsum("ky,kx->yx", gy, gx)
+    if model == "nm":
+        npvi = normalise(pvi, support[None], params.normalisation_a)
+        field = compete(npvi.reshape(len(pvi), -1)).reshape(pvi.shape) if len(pvi) else npvi
+    else:
+        field = pvi
+    if field.size == 0 or not ok.any() or not np.any(pvi > 0):
+        return JointResult(pvi, field, -1, (-1, -1), 0.0)
+    e, iy, ix = np.unravel_index(int(np.argmax(field)), field.shape)
+    return JointResult(pvi, field, int(e), (int(ix), int(iy)), float(field[e, iy, ix]))

@@ -32,6 +32,8 @@ def add_brain_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--normalisation-a", type=float, metavar="A", help="normalisation constant A")
     g.add_argument("--sigma", type=float, metavar="NEURONS", help="where-channel Gaussian sd")
     g.add_argument("--eps1", type=float, help="learning rate of the conditioning (default 0.3)")
+    g.add_argument("--field", choices=("separable", "joint"),
+                   help="where channel: separable x then y (the seeds, default) or joint 2-D")  # fmt: skip
 
 
 def brain_params(args: argparse.Namespace):
@@ -45,6 +47,8 @@ def brain_params(args: argparse.Namespace):
         changes["normalisation_a"] = args.normalisation_a
     if getattr(args, "sigma", None) is not None:
         changes["sigma"] = args.sigma
+    if getattr(args, "field", None) is not None:
+        changes["field"] = args.field
     try:
         if changes:
             where = WhereParams(**{**where.__dict__, **changes})

@@ -37,6 +37,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     s.add_argument("--model", choices=("nm", "om"), default="nm", help="brain model (nm)")
     s.add_argument("--neurons", type=int, metavar="N",
                    help="SAW neurons per robot (default the seeds' 500; more keeps every lab view)")  # fmt: skip
+    s.add_argument("--view-source", choices=("gray", "gradient"),
+                   help="what the Brain's local views sample (default: the Brain's)")  # fmt: skip
     s.add_argument("--robot", metavar="MODULE:FACTORY",
                    help="another robot factory (called with labels=, rng=); default the Brain")  # fmt: skip
     r = p.add_argument_group("running")
@@ -124,6 +126,10 @@ def run(args: argparse.Namespace) -> int:
                 options.append(("saw", SAWParams(n_max=args.neurons)))
             except ValueError as exc:
                 raise BerensonError(f"bad --neurons: {exc}") from None
+        if args.view_source is not None:
+            from berenson.vision.frontend import FrontEndParams
+
+            options.append(("frontend", FrontEndParams(view_source=args.view_source)))
         spec = pop.RobotSpec(options=tuple(options))
     data = _study(args)
     out = Path(args.out) if args.out else None

@@ -126,13 +126,6 @@ class LMS:
         new.weights_ = self.weights_.copy()
         return new
 
-    def resize(self, n_in: int) -> None:
-        """Grow (with zero rows) or shrink to ``n_in`` inputs, e.g. when loading."""
-        w = np.zeros((n_in, self.params.n_out))
-        m = min(n_in, len(self.weights_))
-        w[:m] = self.weights_[:m]
-        self.weights_ = w
-
 
 def _sparse(vf: np.ndarray) -> tuple[int, float]:
     v = np.asarray(vf, dtype=float)

@@ -13,18 +13,21 @@ A view exactly at the boundary (``net == gamma``) is *not* recognised (H is stri
 
 When all ``n_max`` neurons are used (the seeds' cap is 500), ``when_full`` decides:
 
-- ``"adapt"`` (default): no recruitment; the nearest neuron adapts as a k-means centre,
+- ``"replace"`` (default): the least recently winning neuron is recycled for the new view
+  (its associations elsewhere, e.g. LMS weights, must be reset by the owner: see
+  ``SAWStep.recycled``). The brain forgets what it has not used for longest. On the dev COIL
+  scenes (650 learning views for 500 neurons) this scored 54 % label vs 47 % for "adapt".
+- ``"adapt"``: no recruitment; the nearest neuron adapts as a k-means centre,
   ``dW = eps * (I - W) * (1 - net)`` (the vigilance gate is ignored, so a far input moves the
   prototype by at most the share ``1 - net`` of its mismatch instead of overwriting it).
   Old categories drift rather than disappear, and their associations stay meaningful. The
   step reports ``vf = net`` (the nearest neuron stands in as the winner, so its associations,
   e.g. the value LMS, still learn).
-- ``"replace"``: the least recently winning neuron is recycled for the new view (its
-  associations elsewhere, e.g. LMS weights, must be reset by the owner: see ``recycled``).
 - ``"freeze"``: nothing is learned; the view is only categorised.
 
-Distances are computed on an 8-bit copy of the weights with OpenCV (fast, exact to 1/510 per
-component); the winner's ``net`` is then recomputed exactly from the float weights.
+Distances are searched on an 8-bit copy of the weights with OpenCV (fast); the three nearest
+candidates are then re-ranked with the exact ``net`` of the float weights, so the winner is the
+exact one unless more than three neurons lie within quantisation error (2/255) of it.
 """
 
 from __future__ import annotations
@@ -61,7 +64,7 @@ class SAWParams:
     eps: float = 1.0
     vigilance_learn: float = 0.98
     vigilance_test: float = 0.78
-    when_full: WhenFull = "adapt"
+    when_full: WhenFull = "replace"
 
     def __post_init__(self) -> None:
         if self.n_inputs < 1:
@@ -156,12 +159,15 @@ class SAW:
         k = len(x)
         if self.n_used_ == 0:
             return np.full(k, -1, dtype=np.int64), np.zeros(k)
+        kk = min(3, self.n_used_)
         _, idx = cv2.batchDistance(
-            _quantise(x), self._w8[: self.n_used_], cv2.CV_32S, normType=cv2.NORM_L1, K=1
+            _quantise(x), self._w8[: self.n_used_], cv2.CV_32S, normType=cv2.NORM_L1, K=kk
         )
-        win = idx[:, 0].astype(np.int64)
-        net = 1.0 - np.abs(self.weights_[win] - x).mean(axis=1, dtype=np.float64)
-        return win, net
+        cand = idx.astype(np.int64)  # (k, kk)
+        nets = 1.0 - np.abs(self.weights_[cand] - x[:, None, :]).mean(axis=2, dtype=np.float64)
+        best = np.argmax(nets - 1e-12 * cand, axis=1)  # ties: lowest index
+        rows = np.arange(k)
+        return cand[rows, best], nets[rows, best]
 
     def activity(self, patterns: np.ndarray, vigilance: float | None = None) -> np.ndarray:
         """Full ``VF`` activity ``(k, n_used)`` (plain numpy, for inspection and tests)."""
