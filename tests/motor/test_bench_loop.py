@@ -9,5 +9,11 @@ def test_loop_bench_quick() -> None:
     benches = all_benchmarks()
     assert "loop" in benches
     figs = benches["loop"](True)
-    for key in ("realtime_factor", "realtime_factor_motor_only", "motor_tick_ms", "brain_answer_ms", "camera_ms"):
+    for key in (
+        "realtime_factor",
+        "realtime_factor_motor_only",
+        "motor_tick_ms",
+        "brain_answer_ms",
+        "camera_ms",
+    ):
         assert isinstance(figs[key], int | float) and figs[key] > 0, key

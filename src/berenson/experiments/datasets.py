@@ -406,45 +406,24 @@ def goals_csv(goals: Sequence[Goal]) -> str:
 # --------------------------------------------------------------------------- goals
 
 
-def gradient(frame: np.ndarray) -> np.ndarray:
-    """Sobel gradient magnitude, bit-reproducible.
-
-    ``cv2.magnitude`` (used by the front end) rounds differently depending on how its buffers
-    happen to be aligned in memory, so the same image can give focus points in a different
-    order from one call to the next; ``sqrt(gx^2 + gy^2)`` in numpy does not.
-    """
-    import cv2
-
-    gx = cv2.Sobel(frame, cv2.CV_32F, 1, 0, ksize=3)
-    gy = cv2.Sobel(frame, cv2.CV_32F, 0, 1, ksize=3)
-    return np.sqrt(gx * gx + gy * gy)
-
-
 def extract_views(
     image: np.ndarray, *, n_points: int | None, learning: bool, params: object = None
 ) -> object:
-    """:meth:`berenson.vision.frontend.FrontEnd.extract` with the reproducible gradient."""
-    from berenson.vision.frontend import FrontEnd, Views
+    """Front-end focus points and views of ``image``
+    (:meth:`berenson.vision.frontend.FrontEnd.extract`)."""
+    from berenson.vision.frontend import FrontEnd
 
-    fe = FrontEnd(params)  # type: ignore[arg-type]
-    p = fe.params
-    frame, scale = fe.prepare(image)
-    grad = gradient(frame)
-    sal = fe.saliency(grad)
-    n = (p.n_learn if learning else p.n_test) if n_points is None else int(n_points)
-    pts, vals = fe.focus_points(sal, n, central_only=learning)
-    source = grad if p.view_source == "gradient" else frame
-    return Views(points=pts, saliency=vals, views=fe.local_views(source, pts), scale=scale)
+    return FrontEnd(params).extract(image, n_points=n_points, learning=learning)  # type: ignore[arg-type]
 
 
 def focus_points(image: np.ndarray, *, n_points: int = 200) -> np.ndarray:
     """The front end's focus points (x, y) of ``image`` in the 320x240 frame, strongest
-    first (default front-end parameters, reproducible gradient)."""
+    first (default front-end parameters)."""
     from berenson.vision.frontend import FrontEnd
 
     fe = FrontEnd()
     frame, _ = fe.prepare(image)
-    pts, _ = fe.focus_points(fe.saliency(gradient(frame)), n_points)
+    pts, _ = fe.focus_points(fe.saliency(fe.gradient(frame)), n_points)
     return pts
 
 

@@ -315,8 +315,7 @@ def _brain_frontend(study: Study) -> Any:
 @functools.lru_cache(maxsize=8192)
 def _views_cached(ref: str, fe_params: Any, n_points: int | None, learning: bool) -> Any:
     """Front-end views of an image, once per process: they depend on the image only, not on
-    what a robot learned, so all robots of a worker share them (and, with the reproducible
-    gradient, every worker computes the very same ones)."""
+    what a robot learned, so all robots of a worker share them."""
     return extract_views(load_image(ref), n_points=n_points, learning=learning, params=fe_params)
 
 

@@ -54,7 +54,7 @@ class HabituationParams:
     stop_s: float = 8.0
     refractory_s: float = 20.0
     attraction: float = 0.4
-    front_range_m: float = 2.0
+    front_range_m: float = 1.2
     aligned_deg: float = 15.0
 
     def __post_init__(self) -> None:

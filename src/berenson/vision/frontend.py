@@ -198,11 +198,10 @@ class FrontEnd:
         chosen: list[int] = []
         r2 = r * r
         start = 0
-        while len(chosen) < n:
-            nxt = np.flatnonzero(alive[start:])
-            if len(nxt) == 0:
+        while len(chosen) < n and start < len(alive):
+            i = start + int(np.argmax(alive[start:]))  # first candidate still alive
+            if not alive[i]:
                 break
-            i = start + int(nxt[0])
             chosen.append(i)
             alive[i] = False
             start = i + 1
