@@ -2,31 +2,14 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 
+import _images as IM  # tests/_images.py (tests/ is on pythonpath)
 from berenson.brain import EMOTIONAL_VALUES, Brain, BrainParams, WhereParams
 from berenson.neural.saw import SAWParams
 from berenson.vision.frontend import FrontEndParams
 
-
-def _images():
-    import importlib.util
-    import sys
-
-    name = "berenson_tests_images"
-    if name not in sys.modules:
-        path = Path(__file__).resolve().parents[1] / "_images.py"
-        spec = importlib.util.spec_from_file_location(name, path)
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules[name] = mod
-        spec.loader.exec_module(mod)
-    return sys.modules[name]
-
-
-IM = _images()
 NEURON_PX = 320 / 60  # one where-neuron (5.33 px; 240 / 45 on y is the same)
 
 

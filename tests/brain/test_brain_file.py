@@ -12,26 +12,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import _images as IM  # tests/_images.py (tests/ is on pythonpath)
 from berenson.brain import Brain, BrainParams, WhereParams
 from berenson.brain.brain import FORMAT_VERSION
 from berenson.cli import main
 from berenson.errors import BerensonError
-
-
-def _images():
-    import importlib.util
-
-    name = "berenson_tests_images"
-    if name not in sys.modules:
-        path = Path(__file__).resolve().parents[1] / "_images.py"
-        spec = importlib.util.spec_from_file_location(name, path)
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules[name] = mod
-        spec.loader.exec_module(mod)
-    return sys.modules[name]
-
-
-IM = _images()
 
 
 @pytest.fixture(scope="module")

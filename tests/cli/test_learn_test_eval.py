@@ -10,24 +10,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import _images as IM  # tests/_images.py (tests/ is on pythonpath)
 from berenson.brain import Brain
 from berenson.cli import main
 
-
-def _images():
-    import importlib.util
-
-    name = "berenson_tests_images"
-    if name not in sys.modules:
-        path = Path(__file__).resolve().parents[1] / "_images.py"
-        spec = importlib.util.spec_from_file_location(name, path)
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules[name] = mod
-        spec.loader.exec_module(mod)
-    return sys.modules[name]
-
-
-IM = _images()
 JSON_KEYS = {"n", "label_accuracy", "located_accuracy", "position_error_mean_px",
              "position_error_sd_px", "per_object", "test_images_per_s"}  # fmt: skip
 

@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+import _images as IM  # tests/_images.py (tests/ is on pythonpath)
 from berenson.brain import BrainParams
 from berenson.errors import BerensonError
 from berenson.experiments.annotations import read_annotations
@@ -19,22 +19,6 @@ from berenson.experiments.recognition import (
     evaluate,
     learn_brain,
 )
-
-
-def _images():
-    import importlib.util
-
-    name = "berenson_tests_images"
-    if name not in sys.modules:
-        path = Path(__file__).resolve().parents[1] / "_images.py"
-        spec = importlib.util.spec_from_file_location(name, path)
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules[name] = mod
-        spec.loader.exec_module(mod)
-    return sys.modules[name]
-
-
-IM = _images()
 
 
 @pytest.fixture(scope="module")

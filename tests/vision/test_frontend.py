@@ -2,32 +2,14 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import cv2
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+import _images as IM  # tests/_images.py (tests/ is on pythonpath)
 from berenson.vision.frontend import FrontEnd, FrontEndParams, extract_views
-
-
-def _images():
-    import importlib.util
-    import sys
-
-    name = "berenson_tests_images"
-    if name not in sys.modules:
-        path = Path(__file__).resolve().parents[1] / "_images.py"
-        spec = importlib.util.spec_from_file_location(name, path)
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules[name] = mod
-        spec.loader.exec_module(mod)
-    return sys.modules[name]
-
-
-IM = _images()
 
 
 def test_seed_defaults():
