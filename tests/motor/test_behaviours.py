@@ -113,7 +113,7 @@ def test_habituation_stops_in_front_of_liked_artwork() -> None:
     stopped = []
     for _ in range(30):
         mc.observe(0.0, 160.0, "positive", 1.0, 0.1)
-        out = mc.step(heading_rad=0.0, x_m=0, y_m=0, scan=_scan(1.5))
+        out = mc.step(heading_rad=0.0, x_m=0, y_m=0, scan=_scan(1.0))
         stopped.append(out.habituating)
     assert any(stopped) and mc.stops >= 1
     assert not all(stopped)  # it moves on after stop_s
@@ -137,3 +137,12 @@ def test_motor_loop_in_the_museum_never_collides() -> None:
     tr = robot.trajectory
     assert robot.collisions == 0
     assert np.hypot(*np.diff(tr[:, :2], axis=0).T).sum() > 5.0
+
+
+def test_switch_holds_appreciation_while_a_liked_artwork_pulls() -> None:
+    sw = bh.BehaviourSwitch(bh.SwitchParams(appreciation_s=1.0, route_s=0.5, appreciation_hold_max_s=3.0))
+    held = [sw.step(0.1, hold=True) for _ in range(25)]
+    assert all(p == "appreciation" for p in held)
+    assert [sw.step(0.1, hold=True) for _ in range(7)][-1] == "route"  # capped at 3 s
+    with pytest.raises(ValueError, match="appreciation_hold_max_s"):
+        bh.SwitchParams(appreciation_s=10.0, appreciation_hold_max_s=5.0)

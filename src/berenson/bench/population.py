@@ -27,6 +27,16 @@ def _baseline_s(loops: int = 20) -> float:
     return time.perf_counter() - t0
 
 
+_ONE_THREAD = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+
+
+def one_thread() -> None:
+    """One compute thread in this process (OpenCV, BLAS): a worker per core, no oversubscription."""
+    import cv2
+
+    cv2.setNumThreads(1)
+
+
 @register("population")
 def bench_population(quick: bool) -> dict[str, float | int | str]:
     """Seconds for a whole study (checks off), locally and on Dask with 1 and 2 workers."""
@@ -82,10 +92,11 @@ def bench_population(quick: bool) -> dict[str, float | int | str]:
                 host="127.0.0.1",
                 dashboard_address=None,
                 silence_logs=logging.CRITICAL,
+                env=_ONE_THREAD,
             ) as cluster,
             distributed.Client(cluster) as client,
         ):
-            client.run(lambda: None)  # workers up before the clock starts
+            client.run(one_thread)  # also: workers up before the clock starts
             t0 = time.perf_counter()
             r = pop.run_population(data, params, rng=0, scheduler=client)
             times[n] = time.perf_counter() - t0

@@ -62,7 +62,7 @@ def _views(frames: list[np.ndarray], n: int) -> np.ndarray:
 
 @register("vision")
 def bench_vision(quick: bool) -> dict[str, float | int | str]:
-    """frames/s of the per-frame loop (15 points, 500 neurons) and SAW learning speed."""
+    """frames/s of the per-frame loop (15 points, 500 neurons, one core) and SAW learning speed."""
     from berenson.neural.saw import SAW, SAWParams
     from berenson.vision import FrontEnd
 
@@ -80,8 +80,14 @@ def bench_vision(quick: bool) -> dict[str, float | int | str]:
         fe.extract(frames[i[0] % len(frames)], n_points=15)
         i[0] += 1
 
-    fps = rate(frame_loop, min_time_s=min_t)
-    fe_fps = rate(front_only, min_time_s=min_t)
+    threads = cv2.getNumThreads()
+    fps_all = rate(frame_loop, min_time_s=min_t)
+    cv2.setNumThreads(1)  # "on one core": OpenCV would otherwise use every core
+    try:
+        fps = rate(frame_loop, min_time_s=min_t)
+        fe_fps = rate(front_only, min_time_s=min_t)
+    finally:
+        cv2.setNumThreads(threads)
 
     n_views = 300 if quick else 2000
     views = _views(frames, n_views)
@@ -92,6 +98,8 @@ def bench_vision(quick: bool) -> dict[str, float | int | str]:
     saw_rate = n_views / (time.perf_counter() - t0)
     out: dict[str, float | int | str] = {
         "frames_per_s": fps,
+        "frames_per_s_all_cores": fps_all,
+        "opencv_threads": threads,
         "frontend_frames_per_s": fe_fps,
         "what_where_share_of_frame": 1.0 - fps / fe_fps if fe_fps > 0 else 0.0,
         "saw_learn_per_s": saw_rate,

@@ -548,7 +548,10 @@ def _die_with_parent() -> None:
 
 def _init_worker(study: Study | None) -> None:
     global _WORKER_STUDY  # one study per worker process, set once by the pool initializer
+    import cv2
+
     _die_with_parent()
+    cv2.setNumThreads(1)  # one worker per core: no OpenCV thread pool on top
     _WORKER_STUDY = study
 
 
@@ -557,9 +560,12 @@ def _pool_task(plan: RobotPlan) -> dict[str, Any]:
     return run_robot(_WORKER_STUDY, plan)
 
 
-def _dask_task(study: Study, plan: RobotPlan, views: dict | None = None) -> dict[str, Any]:
-    if views:
-        _PRELOADED.update(views)  # same dict on every task of a worker: cheap after the first
+def _dask_task(study: Study, plan: RobotPlan, *parts: dict) -> dict[str, Any]:
+    # The shared views arrive as chunks computed on the workers (Dask moves each chunk to a
+    # worker once, worker to worker); install the ones this process has not seen yet.
+    for part in parts:
+        if part and next(iter(part)) not in _PRELOADED:
+            _PRELOADED.update(part)
     return run_robot(study, plan)
 
 
@@ -637,23 +643,19 @@ def _dask(
         client = scheduler
     try:
         remote = client.scatter(study, broadcast=True, hash=False)
-        views = None
+        parts: list[Any] = []
         fe = _brain_frontend(study) if todo else None
         if fe is not None:
             n_workers = max(1, len(client.scheduler_info().get("workers", {})))
             keys = needed_views(study, todo, fe)
-            parts = client.map(compute_views, _chunks(keys, 4 * n_workers), pure=False)
-            merged: dict = {}
-            for part in client.gather(parts):
-                merged.update(part)
-            views = client.scatter(merged, broadcast=True, hash=False)
+            parts = client.map(compute_views, _chunks(keys, 2 * n_workers), pure=False)
         futs = {}
         for p in todo:
             f = client.submit(
                 _dask_task,
                 remote,
                 p,
-                views,
+                *parts,
                 key=f"berenson-robot-{study.fingerprint}-{p.index}",
                 retries=max_retries,
                 pure=False,

@@ -293,12 +293,20 @@ def joystick_input(
 
 @dataclass(frozen=True)
 class SwitchParams:
-    """Behaviour switching: how long each main behaviour holds before the other takes over."""
+    """Behaviour switching: how long each main behaviour holds before the other takes over.
+
+    Option: an appreciation phase is prolonged (up to ``appreciation_hold_max_s``; default
+    equal to ``appreciation_s``, i.e. off) while a liked artwork is pulling. Measured: it
+    also prolongs the pull of misrecognised views and lowered the face agreement.
+    """
 
     appreciation_s: float = 25.0
     route_s: float = 15.0
+    appreciation_hold_max_s: float = 25.0
 
     def __post_init__(self) -> None:
+        if self.appreciation_hold_max_s < self.appreciation_s:
+            raise ValueError("appreciation_hold_max_s must be >= appreciation_s")
         for name in ("appreciation_s", "route_s"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name} must be > 0")
@@ -316,10 +324,14 @@ class BehaviourSwitch:
         self.phase = "appreciation"
         self.elapsed_s = 0.0
 
-    def step(self, dt_s: float) -> str:
-        """Advance the timer; return the current phase."""
+    def step(self, dt_s: float, *, hold: bool = False) -> str:
+        """Advance the timer; return the current phase (``hold``: a liked artwork is pulling)."""
         self.elapsed_s += dt_s
-        limit = self.params.appreciation_s if self.phase == "appreciation" else self.params.route_s
+        p = self.params
+        if self.phase == "appreciation":
+            limit = p.appreciation_hold_max_s if hold else p.appreciation_s
+        else:
+            limit = p.route_s
         if self.elapsed_s >= limit:
             self.phase = "route" if self.phase == "appreciation" else "appreciation"
             self.elapsed_s = 0.0

@@ -77,7 +77,7 @@ class MotorParams:
     dt_s: float = 0.1
     use_exploration: bool = True
     use_route: bool = True
-    explore_off_attraction: float = 0.3
+    explore_off_attraction: float = 0.8
 
     def __post_init__(self) -> None:
         if not self.dt_s > 0:
@@ -140,7 +140,7 @@ class MotorController:
         """One 10 Hz tick from the compass, odometry position and range scan."""
         p = self.params
         dt = p.dt_s
-        phase = self.switch.step(dt)
+        phase = self.switch.step(dt, hold=self.appreciation.attraction > 0.5 * p.explore_off_attraction)
         w_app, w_route = self.switch.weights()
         hab = p.habituation
         if self._refractory_left_s > 0:
@@ -161,9 +161,10 @@ class MotorController:
                 )
                 # Exploration is the default behaviour: a liked artwork in sight switches it off,
                 # so the field's hysteresis does not keep the robot on a random heading.
-                gate = 1.0 - min(
-                    1.0, w_app * self.appreciation.attraction / p.explore_off_attraction
-                )
+                # The gate closes from half to all of explore_off_attraction, above the field's
+                # threshold, so there is no dead zone where neither behaviour makes a peak.
+                pull = w_app * self.appreciation.attraction / p.explore_off_attraction
+                gate = 1.0 - min(1.0, max(0.0, 2.0 * pull - 1.0))
                 inputs += gate * explore
         nf.step(self.field, inputs, dt, p.field)
         activity = nf.output(self.field.u, p.field)

@@ -181,19 +181,25 @@ class FrontEnd:
         inhibiting the others within ``inhibition_radius_px``."""
         p = self.params
         r = p.inhibition_radius_px
-        k = 3
-        dil = cv2.dilate(sal, np.ones((k, k), np.uint8))
-        mask = (sal >= dil) & (sal > 0)
+        dil = cv2.dilate(sal, _KERNEL_3X3)
+        mask = ((sal >= dil) & (sal > 0)).view(np.uint8)
         if central_only:
             h, w = sal.shape
-            yy, xx = np.ogrid[:h, :w]
-            mask &= (np.abs(xx - (w - 1) / 2.0) <= p.central_half_width_px) & (
-                np.abs(yy - (h - 1) / 2.0) <= p.central_half_height_px
-            )
-        ys, xs = np.nonzero(mask)
-        vals = sal[ys, xs]
-        order = np.lexsort((xs, ys, -vals))  # decreasing saliency; ties by position
-        xs, ys, vals = xs[order].astype(float), ys[order].astype(float), vals[order]
+            x0 = int(np.ceil((w - 1) / 2.0 - p.central_half_width_px))
+            x1 = int(np.floor((w - 1) / 2.0 + p.central_half_width_px)) + 1
+            y0 = int(np.ceil((h - 1) / 2.0 - p.central_half_height_px))
+            y1 = int(np.floor((h - 1) / 2.0 + p.central_half_height_px)) + 1
+            central = np.zeros_like(mask)
+            central[max(y0, 0) : max(y1, 0), max(x0, 0) : max(x1, 0)] = 1
+            mask &= central
+        found = cv2.findNonZero(mask)  # x, y in raster order ((m, 1, 2) or (m, 2)), or None
+        if found is None:
+            return np.zeros((0, 2)), np.zeros(0)
+        found = found.reshape(-1, 2)
+        xs_i, ys_i = found[:, 0], found[:, 1]
+        vals = sal[ys_i, xs_i]
+        order = np.argsort(-vals, kind="stable")  # decreasing saliency; ties in raster order
+        xs, ys, vals = xs_i[order].astype(float), ys_i[order].astype(float), vals[order]
         alive = np.ones(len(xs), dtype=bool)
         chosen: list[int] = []
         r2 = r * r
@@ -252,6 +258,9 @@ class FrontEnd:
         source = grad if p.view_source == "gradient" else frame
         views = self.local_views(source, pts)
         return Views(points=pts, saliency=vals, views=views, scale=scale)
+
+
+_KERNEL_3X3 = np.ones((3, 3), np.uint8)
 
 
 def _ksize(sigma: float) -> tuple[int, int]:
