@@ -33,8 +33,7 @@ def test_goal_area_shortcut_equals_full_scan(builtin):
     full = []
     for g in builtin.tests:
         views = ds.extract_views(ds.load_image(g.image), n_points=PARAMS.n_points, learning=False)
-        per = brain._perceive_views(views)
-        names = np.array([*brain.labels, None], dtype=object)[per.ei]
+        names = np.array([*brain.labels, None], dtype=object)[brain.view_labels(views)]
         full.append(
             iteration_of_matching(
                 views.points[:, 0],

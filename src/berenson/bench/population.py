@@ -92,7 +92,7 @@ def bench_population(quick: bool) -> dict[str, float | int | str]:
                 host="127.0.0.1",
                 dashboard_address=None,
                 silence_logs=logging.CRITICAL,
-                env=_ONE_THREAD,
+                **({} if quick else {"env": _ONE_THREAD}),
             ) as cluster,
             distributed.Client(cluster) as client,
         ):

@@ -364,6 +364,15 @@ class Brain:
             labels=self.labels,
         )
 
+    def answer_views(self, views: Views, *, model: Model | None = None) -> Answer:
+        """:meth:`answer` on views already extracted (views depend on the image only, so a
+        population of brains can share one extraction)."""
+        return self._decide(self._perceive_views(views), model or self.params.model)
+
+    def view_labels(self, views: Views) -> np.ndarray:
+        """Value index of each view after the WTA (-1: not recognised), without voting."""
+        return self._perceive_views(views).ei
+
     def scan(self, image: np.ndarray, *, n_points: int = 200) -> Answer:
         """Scan up to ``n_points`` focus points in saliency order (population study).
 

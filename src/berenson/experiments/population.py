@@ -259,7 +259,7 @@ def _fingerprint(
 
 
 def _is_brain(robot: Robot) -> bool:
-    return all(hasattr(robot, a) for a in ("learn_views", "frontend", "_perceive_views", "_decide"))
+    return all(hasattr(robot, a) for a in ("learn_views", "frontend", "view_labels", "answer_views"))
 
 
 # Views computed once for a whole run and shared by the workers (installed before the
@@ -423,7 +423,7 @@ def _brain_iteration(robot: Any, g: Goal, n_points: int) -> int:
         views=views.views[inside],
         scale=views.scale,
     )
-    ei = robot._perceive_views(sub).ei
+    ei = robot.view_labels(sub)  # type: ignore[attr-defined]
     hits = inside[ei == robot.label_index(g.goal)]
     return int(hits[0]) + 1 if hits.size else -1
 
@@ -433,11 +433,9 @@ def recognition_rate(robot: Robot, samples: Sequence[Sample]) -> float:
     if not samples:
         return float("nan")
     if _is_brain(robot):
-        model = robot.params.model  # type: ignore[attr-defined]
         fe = robot.frontend.params  # type: ignore[attr-defined]
         right = sum(
-            robot._decide(robot._perceive_views(_views(s.image, fe, None, False)), model).label  # type: ignore[attr-defined]
-            == s.label
+            robot.answer_views(_views(s.image, fe, None, False)).label == s.label  # type: ignore[attr-defined]
             for s in samples
         )
     else:
@@ -548,10 +546,7 @@ def _die_with_parent() -> None:
 
 def _init_worker(study: Study | None) -> None:
     global _WORKER_STUDY  # one study per worker process, set once by the pool initializer
-    import cv2
-
     _die_with_parent()
-    cv2.setNumThreads(1)  # one worker per core: no OpenCV thread pool on top
     _WORKER_STUDY = study
 
 
@@ -717,6 +712,20 @@ def _probe(address: str) -> None:
 
 
 @contextlib.contextmanager
+def _one_cv2_thread() -> Iterator[None]:
+    """OpenCV single-threaded while worker processes are forked and run (one worker per
+    core, no thread pool on top; set in this process before forking, where it is safe)."""
+    import cv2
+
+    before = cv2.getNumThreads()
+    cv2.setNumThreads(1)
+    try:
+        yield
+    finally:
+        cv2.setNumThreads(before)
+
+
+@contextlib.contextmanager
 def _progress(enabled: bool, total: int, done: int) -> Iterator[Callable[[], None]]:
     if not enabled:
         yield lambda: None
@@ -808,10 +817,12 @@ def _run(
     progress: bool,
     total: int,
 ) -> None:
-    with _progress(progress, total, total - len(todo)) as tick:
+    with contextlib.ExitStack() as stack:
+        tick = stack.enter_context(_progress(progress, total, total - len(todo)))
         if scheduler is not None:
             it = _dask(study, todo, scheduler, max_retries, stats)
         elif workers > 1 and len(todo) > 1:
+            stack.enter_context(_one_cv2_thread())
             _precompute_local(study, todo, workers)
             it = _processes(study, todo, workers, max_retries, stats)
         else:
