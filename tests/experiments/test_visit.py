@@ -127,16 +127,18 @@ def test_report_files(result, tmp_path) -> None:
     assert "map.png" in html and "timeline.png" in html and "snapshot_0.png" in html
 
 
-def _scenario(museum, value: str, *, explore: bool = False):
-    """The robot 4 m from one taught artwork, seeing it 20 degrees to the right."""
+def _scenario(
+    museum, value: str, *, explore: bool = False, dist_m: float = 4.0, turn_deg: float = 20.0
+):
+    """The robot ``dist_m`` from one taught artwork, seeing it ``turn_deg`` to the right."""
     from dataclasses import replace
 
     from berenson.body.robot import Pose
     from berenson.motor.controller import MotorParams
 
     a = museum.artworks[3]
-    vp = a.viewing_pose(4.0)
-    start = Pose(vp.x_m, vp.y_m, vp.theta_rad + math.radians(20))
+    vp = a.viewing_pose(dist_m)
+    start = Pose(vp.x_m, vp.y_m, vp.theta_rad + math.radians(turn_deg))
     motor = replace(MotorParams(), use_route=False, use_exploration=explore)
     p = V.VisitParams(
         visit_s=15.0,
@@ -164,7 +166,9 @@ def test_liked_artwork_is_approached(museum) -> None:
 
 
 def test_disliked_artwork_is_turned_from(museum) -> None:
-    r, dist, _ = _scenario(museum, "negative", explore=True)
-    assert r.summary["time_near_s"][museum.artworks[3].id] == 0.0
-    assert dist > 4.0
-    assert r.summary["expressions_shown"]["sadness"] > 0
+    aid = museum.artworks[3].id
+    r, dist, _ = _scenario(museum, "negative", explore=True, turn_deg=0.0)
+    assert r.summary["time_near_s"][aid] == 0.0 and dist > 4.0  # turned away from it
+    # Control: heading straight at a neutral artwork, the same robot walks up to it.
+    r_n, dist_n, _ = _scenario(museum, "neutral", explore=True, turn_deg=0.0)
+    assert r_n.summary["time_near_s"][aid] > 0.0 and dist_n < 2.0

@@ -140,7 +140,9 @@ def test_motor_loop_in_the_museum_never_collides() -> None:
 
 
 def test_switch_holds_appreciation_while_a_liked_artwork_pulls() -> None:
-    sw = bh.BehaviourSwitch(bh.SwitchParams(appreciation_s=1.0, route_s=0.5, appreciation_hold_max_s=3.0))
+    sw = bh.BehaviourSwitch(
+        bh.SwitchParams(appreciation_s=1.0, route_s=0.5, appreciation_hold_max_s=3.0)
+    )
     held = [sw.step(0.1, hold=True) for _ in range(25)]
     assert all(p == "appreciation" for p in held)
     assert [sw.step(0.1, hold=True) for _ in range(7)][-1] == "route"  # capped at 3 s

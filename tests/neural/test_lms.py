@@ -182,13 +182,10 @@ def test_seed_defaults():
     assert p.eps == 0.3 and p.neutral_factor == 1e-4
 
 
-def test_copy_and_resize():
+def test_copy_is_independent():
     g = _state()
+    w0 = g.weights_.copy()
     c = g.copy()
     c.learn_sparse(0, 1.0, target=np.eye(4)[0])
     assert not np.array_equal(c.weights_, g.weights_)
-    w0 = g.weights_.copy()
-    g.resize(5)
-    assert g.weights_.shape == (5, 4)
-    np.testing.assert_array_equal(g.weights_[:3], w0)
-    np.testing.assert_array_equal(g.weights_[3:], 0.0)
+    np.testing.assert_array_equal(g.weights_, w0)

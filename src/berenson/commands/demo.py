@@ -12,7 +12,7 @@ HELP = "teach Berenson, let it visit the simulated museum alone, and write an HT
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
-        "--minutes", type=float, default=2.0, help="simulated minutes of visit (default 2)"
+        "--minutes", type=float, default=3.0, help="simulated minutes of visit (default 3)"
     )
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.add_argument(
@@ -80,5 +80,11 @@ def run(args: argparse.Namespace) -> int:
     print(f"  face agreed with the taught value in "
           f"{'n/a' if agree is None else f'{100 * agree:.0f} %'} of {s['agreement_frames']} frames filled by an artwork; "
           f"head: {s['head']}")  # fmt: skip
+    learned = s["expression_agreement_learned"]
+    print(
+        f"  against what it learned ({100 * s['learned_agrees_with_taught']:.0f} % of artworks learned as taught): "
+        f"face {'n/a' if learned is None else f'{100 * learned:.0f} %'}, "
+        f"approach ratio {s['approach_ratio_learned']:.2f}"
+    )
     print(f"  report: {files['html']}  summary: {files['summary']}")
     return 0

@@ -279,7 +279,7 @@ def run_visit(
         )
     }
     near_s = {a.id: 0.0 for a in museum.artworks}
-    agree = fill_frames = 0
+    agree = agree_learned = fill_frames = 0
     snapshots: list[dict[str, Any]] = []
     eps = 1e-9
     n_vision = 0
@@ -292,7 +292,10 @@ def run_visit(
             dtv = t - last_v if t > 0 else dt_v
             last_v = t
             if ans.label is not None and ans.position is not None:
-                strength = float(ans.feeling[ans.label_index])
+                # Pull = share of all focus points voting for the winning value: a lone
+                # recognised view (feeling share 1) must not pull as hard as a whole artwork.
+                labels_k = np.asarray(ans.point_labels)
+                strength = float(np.mean(labels_k == ans.label_index)) if labels_k.size else 0.0
                 ctrl.observe(heading, ans.position[0], ans.label, strength, dtv)
             else:
                 ctrl.appreciation.decay(dtv)
@@ -336,6 +339,7 @@ def run_visit(
                 ):
                     fill_frames += 1
                     agree += head.value == judgements[truth[0].artwork_id]
+                    agree_learned += head.value == learned.get(truth[0].artwork_id)
             next_s += dt_s
             if progress is not None:
                 progress(t)
@@ -347,6 +351,9 @@ def run_visit(
     wall = time.perf_counter() - t_wall
     liked = sum(near_s[a] for a, v in judgements.items() if v == "positive")
     disliked = sum(near_s[a] for a, v in judgements.items() if v == "negative")
+    # The same against what the robot learned (separates the loop from recognition errors).
+    liked_l = sum(near_s[a] for a, v in learned.items() if v == "positive")
+    disliked_l = sum(near_s[a] for a, v in learned.items() if v == "negative")
     traj = robot.trajectory
     distance = float(np.hypot(*np.diff(traj[:, :2], axis=0).T).sum()) if len(traj) > 1 else 0.0
     summary: dict[str, Any] = {
@@ -355,6 +362,8 @@ def run_visit(
         "time_near_disliked_s": disliked,
         "expression_agreement": agree / fill_frames if fill_frames else None,
         "agreement_frames": fill_frames,
+        "approach_ratio_learned": (liked_l + 1.0) / (disliked_l + 1.0),
+        "expression_agreement_learned": agree_learned / fill_frames if fill_frames else None,
         "collisions": int(robot.collisions),
         "distance_m": distance,
         "time_near_s": near_s,

@@ -140,7 +140,9 @@ class MotorController:
         """One 10 Hz tick from the compass, odometry position and range scan."""
         p = self.params
         dt = p.dt_s
-        phase = self.switch.step(dt, hold=self.appreciation.attraction > 0.5 * p.explore_off_attraction)
+        phase = self.switch.step(
+            dt, hold=self.appreciation.attraction > 0.5 * p.explore_off_attraction
+        )
         w_app, w_route = self.switch.weights()
         hab = p.habituation
         if self._refractory_left_s > 0:

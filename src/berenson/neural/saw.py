@@ -13,16 +13,21 @@ A view exactly at the boundary (``net == gamma``) is *not* recognised (H is stri
 
 When all ``n_max`` neurons are used (the seeds' cap is 500), ``when_full`` decides:
 
-- ``"replace"`` (default): the least recently winning neuron is recycled for the new view
-  (its associations elsewhere, e.g. LMS weights, must be reset by the owner: see
-  ``SAWStep.recycled``). The brain forgets what it has not used for longest. On the dev COIL
-  scenes (650 learning views for 500 neurons) this scored 54 % label vs 47 % for "adapt".
-- ``"adapt"``: no recruitment; the nearest neuron adapts as a k-means centre,
+- ``"adapt"`` (default): no recruitment; the nearest neuron adapts as a k-means centre,
   ``dW = eps * (I - W) * (1 - net)`` (the vigilance gate is ignored, so a far input moves the
   prototype by at most the share ``1 - net`` of its mismatch instead of overwriting it).
   Old categories drift rather than disappear, and their associations stay meaningful. The
   step reports ``vf = net`` (the nearest neuron stands in as the winner, so its associations,
   e.g. the value LMS, still learn).
+  Chosen as the default because teaching is sequential (artwork after artwork): in the
+  simulated visit (845 teaching views) the face agreed with the taught value in 0.33-0.99 of
+  the frames over seeds 0-3 with "adapt", 0.0-0.41 with "replace", which forgets the
+  artworks taught first.
+- ``"replace"``: the least recently winning neuron is recycled for the new view (its
+  associations elsewhere, e.g. LMS weights, must be reset by the owner: see
+  ``SAWStep.recycled``). The brain forgets what it has not used for longest: with shuffled
+  learning (the recognition protocol, 650 views) this scored 54 % label vs 47 % for "adapt"
+  on a dev COIL subset, but a sequential teaching loses whole early objects.
 - ``"freeze"``: nothing is learned; the view is only categorised.
 
 Distances are searched on an 8-bit copy of the weights with OpenCV (fast); the three nearest
@@ -64,7 +69,7 @@ class SAWParams:
     eps: float = 1.0
     vigilance_learn: float = 0.98
     vigilance_test: float = 0.78
-    when_full: WhenFull = "replace"
+    when_full: WhenFull = "adapt"
 
     def __post_init__(self) -> None:
         if self.n_inputs < 1:
