@@ -14,5 +14,25 @@ def dev_data() -> Path:
     """``../shared/data/dev`` (or ``$BERENSON_DATA/dev``); skips the test when absent."""
     d = dev_data_dir()
     if not d.is_dir():
-        pytest.skip(f"real-image data not found at {d} (set BERENSON_DATA to the shared data folder)")
+        pytest.skip(
+            f"real-image data not found at {d} (set BERENSON_DATA to the shared data folder)"
+        )
     return d
+
+
+@pytest.fixture
+def dask_cluster():
+    """An in-process Dask LocalCluster on 127.0.0.1 (2 workers) and a client: ``(cluster, client)``."""
+    distributed = pytest.importorskip("distributed")
+    with (
+        distributed.LocalCluster(
+            n_workers=2,
+            threads_per_worker=1,
+            processes=False,
+            protocol="tcp://",
+            host="127.0.0.1",
+            dashboard_address=None,
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
+        yield cluster, client

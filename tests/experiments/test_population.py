@@ -259,25 +259,12 @@ def test_worker_dying_is_retried_and_nothing_lost(study, tmp_path):
     assert len(list((tmp_path / "o" / "robots").glob("*.json"))) == 4
 
 
-def test_dask_local_cluster_matches_serial(study, tmp_path):
-    distributed = pytest.importorskip("distributed")
-    with (
-        distributed.LocalCluster(
-            n_workers=2,
-            threads_per_worker=1,
-            processes=False,
-            protocol="tcp://",
-            host="127.0.0.1",
-            dashboard_address=None,
-        ) as cluster,
-        distributed.Client(cluster) as client,
-    ):
-        res = pop.run_population(
-            study, SMALL, spec=STANDIN, rng=9, scheduler=client, out_dir=tmp_path
-        )
-        by_address = pop.run_population(
-            study, SMALL, spec=STANDIN, rng=9, scheduler=cluster.scheduler_address
-        )
+def test_dask_local_cluster_matches_serial(study, tmp_path, dask_cluster):
+    cluster, client = dask_cluster
+    res = pop.run_population(study, SMALL, spec=STANDIN, rng=9, scheduler=client, out_dir=tmp_path)
+    by_address = pop.run_population(
+        study, SMALL, spec=STANDIN, rng=9, scheduler=cluster.scheduler_address
+    )
     serial = pop.run_population(study, SMALL, spec=STANDIN, rng=9)
     assert _strip(res.robots) == _strip(serial.robots) == _strip(by_address.robots)
     assert len(list((tmp_path / "robots").glob("*.json"))) == 4

@@ -70,21 +70,10 @@ def test_brain_population_same_seed_same_answers_any_workers(builtin):
     assert 0.0 <= out["p1_same_answer_fraction"] <= 1.0
 
 
-def test_brain_population_on_dask(builtin):
-    distributed = pytest.importorskip("distributed")
+def test_brain_population_on_dask(builtin, dask_cluster):
+    _, client = dask_cluster
     serial = pop.run_population(builtin, PARAMS, rng=5)
-    with (
-        distributed.LocalCluster(
-            n_workers=2,
-            threads_per_worker=1,
-            processes=False,
-            protocol="tcp://",
-            host="127.0.0.1",
-            dashboard_address=None,
-        ) as c,  # fmt: skip
-        distributed.Client(c) as client,
-    ):
-        res = pop.run_population(builtin, PARAMS, rng=5, scheduler=client)
+    res = pop.run_population(builtin, PARAMS, rng=5, scheduler=client)
     assert _strip(res.robots) == _strip(serial.robots)
 
 

@@ -271,14 +271,7 @@ def read_database(
     seen: dict[str, int] = {}
     samples = []
     for line, row in rows:
-        ref = row["image"]
-        if not ref:
-            raise BerensonError(f"line {line}: empty image", path=p)
-        if ref in seen:
-            raise BerensonError(
-                f"line {line}: image {ref!r} listed twice (first on line {seen[ref]})", path=p
-            )
-        seen[ref] = line
+        ref = _image_ref(row, line, seen, p)
         label = row["label"]
         if label not in labels:
             raise BerensonError(
@@ -308,6 +301,19 @@ def read_database(
     return db
 
 
+def _image_ref(row: dict[str, str], line: int, seen: dict[str, int], p: Path) -> str:
+    """The row's image reference; one-line error if empty or already listed."""
+    ref = row["image"]
+    if not ref:
+        raise BerensonError(f"line {line}: empty image", path=p)
+    if ref in seen:
+        raise BerensonError(
+            f"line {line}: image {ref!r} listed twice (first on line {seen[ref]})", path=p
+        )
+    seen[ref] = line
+    return ref
+
+
 def check_days(db: Database) -> None:
     """Raise BerensonError if the museum days have a gap (a day with no images)."""
     days = db.days
@@ -328,14 +334,7 @@ def read_goals(path: str | os.PathLike[str], *, labels: Sequence[str] = VALUES) 
     seen: dict[str, int] = {}
     goals = []
     for line, row in rows:
-        ref = row["image"]
-        if not ref:
-            raise BerensonError(f"line {line}: empty image", path=p)
-        if ref in seen:
-            raise BerensonError(
-                f"line {line}: image {ref!r} listed twice (first on line {seen[ref]})", path=p
-            )
-        seen[ref] = line
+        ref = _image_ref(row, line, seen, p)
         vals = {}
         for col in ("gx", "gy"):
             v = _float(row[col], path=p, line=line, col=col)
