@@ -43,3 +43,26 @@ def test_demo_missing_museum_file(tmp_path, capsys) -> None:
     assert main(["demo", "--museum", str(tmp_path / "nope.yaml"), "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert "nope.yaml" in err and "Traceback" not in err
+
+
+def test_demo_repeat_pools_the_seeds(tmp_path, capsys) -> None:
+    out = tmp_path / "many"
+    rc = main(["demo", "--minutes", "0.1", "--seed", "4", "--repeat", "2", "--vision-hz", "5", "--quiet", "--out", str(out)])  # fmt: skip
+    assert rc == 0
+    printed = capsys.readouterr().out
+    assert "seed 4:" in printed and "seed 5:" in printed and "2 visits" in printed
+    agg = json.loads((out / "seeds.json").read_text())
+    assert agg["seeds"] == [4, 5]
+    for k in (4, 5):
+        one = json.loads((out / f"seed_{k}" / "summary.json").read_text())
+        row = agg["per_seed"][k - 4]
+        assert row["seed"] == k and row["approach_ratio"] == one["approach_ratio"]
+    lines = (out / "seeds.csv").read_text().splitlines()
+    assert lines[0].startswith("seed,approach_ratio") and len(lines) == 3
+    assert (out / "seeds.html").exists() and (out / "seeds.png").exists()
+
+
+def test_demo_bad_repeat(tmp_path, capsys) -> None:
+    assert main(["demo", "--repeat", "0", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert "--repeat" in err and err.count("\n") == 1

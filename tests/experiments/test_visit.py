@@ -172,3 +172,25 @@ def test_disliked_artwork_is_turned_from(museum) -> None:
     # Control: heading straight at a neutral artwork, the same robot walks up to it.
     r_n, dist_n, _ = _scenario(museum, "neutral", explore=True, turn_deg=0.0)
     assert r_n.summary["time_near_s"][aid] > 0.0 and dist_n < 2.0
+
+
+def test_summarise_visits_pools_frames_and_seconds() -> None:
+    from berenson.experiments.visit import SEED_COLUMNS, summarise_visits
+
+    base = {k: 0 for k in SEED_COLUMNS[1:]}
+    a = {**base, "approach_ratio": 11.0, "time_near_liked_s": 10.0, "time_near_disliked_s": 0.0,
+         "expression_agreement": 0.9, "agreement_frames": 100, "collisions": 0, "distance_m": 5.0}  # fmt: skip
+    b = {**base, "approach_ratio": 1.0, "time_near_liked_s": 0.0, "time_near_disliked_s": 0.0,
+         "expression_agreement": 0.0, "agreement_frames": 10, "collisions": 1, "distance_m": 2.0}  # fmt: skip
+    c = {**base, "approach_ratio": 0.5, "time_near_liked_s": 1.0, "time_near_disliked_s": 3.0,
+         "expression_agreement": None, "agreement_frames": 0, "collisions": 0, "distance_m": 1.0}  # fmt: skip
+    agg = summarise_visits([a, b, c], [7, 8, 9])
+    assert agg["expression_agreement_pooled"] == pytest.approx(90 / 110)
+    assert agg["agreement_frames"] == 110
+    assert agg["approach_ratio_pooled"] == pytest.approx((11.0 + 1) / (3.0 + 1))
+    assert agg["approach_ratio_median"] == 1.0 and agg["approach_ratio_min"] == 0.5
+    assert agg["seeds_with_approach_ratio_above_1"] == 1
+    assert agg["collisions"] == 1 and agg["distance_m"] == 8.0
+    assert [r["seed"] for r in agg["per_seed"]] == [7, 8, 9]
+    with pytest.raises(ValueError):
+        summarise_visits([a], [1, 2])

@@ -113,6 +113,8 @@ def integrate(
 def normalise(pvi: np.ndarray, support: np.ndarray, a: float) -> np.ndarray:
     """``NPVI_e(x) = PVI_e(x) / (sum_t G_t(x) + A)``."""
     denom = np.asarray(support, dtype=float) + a
+    if a > 0:  # support >= 0, so the denominator is positive everywhere
+        return pvi / denom
     with np.errstate(divide="ignore", invalid="ignore"):
         out = np.where(denom > 0, pvi / np.where(denom > 0, denom, 1.0), 0.0)
     return out

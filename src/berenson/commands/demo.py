@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
+from collections.abc import Callable, Iterator
+from pathlib import Path
 
 from berenson.errors import BerensonError
 
@@ -30,14 +33,18 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--head-port", metavar="PORT", default=None, help="SSC-32 serial port for the real head"
     )
+    p.add_argument(
+        "--repeat", type=int, default=1, metavar="N",
+        help="visit N times with seeds SEED..SEED+N-1 (reports in DIR/seed_K, pooled in DIR/seeds.html)",
+    )  # fmt: skip
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
 def run(args: argparse.Namespace) -> int:
     from rich.console import Console
 
-    from berenson.experiments.visit import VisitParams, run_visit
-    from berenson.experiments.visit_report import write_report
+    from berenson.experiments.visit import VisitParams, run_visit, summarise_visits
+    from berenson.experiments.visit_report import write_report, write_seeds_report
 
     if not (math.isfinite(args.minutes) and 0 < args.minutes <= 600):
         raise BerensonError(f"must be in (0, 600], got {args.minutes:g}", path="--minutes")
@@ -56,19 +63,52 @@ def run(args: argparse.Namespace) -> int:
     def warn(msg: str) -> None:
         console.print(f"[yellow]berenson: warning: {msg}[/yellow]")
 
-    if args.quiet or not console.is_terminal:
-        result = run_visit(
-            params, museum=museum, rng=args.seed, head_port=args.head_port, warn=warn
-        )
-    else:
-        from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+    if not 1 <= args.repeat <= 1000:
+        raise BerensonError(f"must be in [1, 1000], got {args.repeat}", path="--repeat")
+    seeds = [args.seed + k for k in range(args.repeat)]
+    quiet = args.quiet or not console.is_terminal
+    summaries = []
+    with _progress(console, quiet, params.visit_s * len(seeds)) as update:
+        for k, seed in enumerate(seeds):
+            out = Path(args.out) if len(seeds) == 1 else Path(args.out) / f"seed_{seed}"
+            result = run_visit(params, museum=museum, rng=seed, head_port=args.head_port, warn=warn,
+                               progress=lambda t, k=k: update(k * params.visit_s + t))  # fmt: skip
+            files = write_report(result, out)
+            summaries.append(result.summary)
+            if len(seeds) == 1:
+                _print_visit(result, files)
+            else:
+                s = result.summary
+                agree = s["expression_agreement"]
+                print(f"seed {seed}: approach ratio {s['approach_ratio']:.2f} (liked {s['time_near_liked_s']:.0f} s, "
+                      f"disliked {s['time_near_disliked_s']:.0f} s), face {'n/a' if agree is None else f'{100 * agree:.0f} %'} "
+                      f"of {s['agreement_frames']} frames, {s['collisions']} collisions")  # fmt: skip
+    if len(seeds) > 1:
+        agg = summarise_visits(summaries, seeds)
+        files = write_seeds_report(agg, args.out)
+        pooled = agg["expression_agreement_pooled"]
+        print(f"{len(seeds)} visits: approach ratio pooled {agg['approach_ratio_pooled']:.2f}, median "
+              f"{agg['approach_ratio_median']:.2f}, above 1 in {agg['seeds_with_approach_ratio_above_1']} of {len(seeds)}; "
+              f"face agreed in {'n/a' if pooled is None else f'{100 * pooled:.1f} %'} of {agg['agreement_frames']} frames; "
+              f"{agg['collisions']} collisions")  # fmt: skip
+        print(f"  report: {files['html']}  summary: {files['json']}")
+    return 0
 
-        with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed:.0f}/{task.total:.0f} s"),
-                      TimeRemainingColumn(), console=console, transient=True) as prog:  # fmt: skip
-            task = prog.add_task("visiting", total=params.visit_s)
-            result = run_visit(params, museum=museum, rng=args.seed, head_port=args.head_port, warn=warn,
-                               progress=lambda t: prog.update(task, completed=t))  # fmt: skip
-    files = write_report(result, args.out)
+
+@contextlib.contextmanager
+def _progress(console, quiet: bool, total_s: float) -> Iterator[Callable[[float], None]]:
+    if quiet:
+        yield lambda t: None
+        return
+    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+    with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed:.0f}/{task.total:.0f} s"),
+                  TimeRemainingColumn(), console=console, transient=True) as prog:  # fmt: skip
+        task = prog.add_task("visiting", total=total_s)
+        yield lambda t: prog.update(task, completed=t)
+
+
+def _print_visit(result, files: dict) -> None:
     s = result.summary
     agree = s["expression_agreement"]
     print(f"Berenson learned {s['taught_views']} views of {len(result.taught)} artworks "
@@ -87,4 +127,3 @@ def run(args: argparse.Namespace) -> int:
         f"approach ratio {s['approach_ratio_learned']:.2f}"
     )
     print(f"  report: {files['html']}  summary: {files['summary']}")
-    return 0

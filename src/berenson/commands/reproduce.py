@@ -13,7 +13,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     from berenson.experiments.reproduce import ENTRIES, KINDS
 
     p.add_argument("entry", choices=sorted(ENTRIES), metavar="NAME",
-                   help="; ".join(f"{k}: {v}" for k, v in ENTRIES.items()))  # fmt: skip
+                   help="; ".join(f"{k}: {v}" for k, v in ENTRIES.items()).replace("%", "%%"))  # fmt: skip
     p.add_argument("--kind", action="append", choices=KINDS,
                    help="scene kind (repeatable; default: coil and paintings from the shared data)")  # fmt: skip
     p.add_argument("--data", metavar="DIR", help="the dev data folder (default $BERENSON_DATA/dev or ../shared/data/dev)")

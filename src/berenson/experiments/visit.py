@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from dataclasses import field as dc_field
 from typing import Any
@@ -409,4 +409,49 @@ def _snapshot(t: float, img: np.ndarray, ans: Any, head: Head, robot: Any) -> di
         "expression": head.expression,
         "face_us": dict(head.dof_positions()),
         "pose": robot.pose,
+    }
+
+
+# ------------------------------------------------------------------------------ many seeds
+
+#: Per-seed columns of :func:`summarise_visits` (CSV order).
+SEED_COLUMNS = (
+    "seed", "approach_ratio", "time_near_liked_s", "time_near_disliked_s",
+    "expression_agreement", "agreement_frames", "collisions", "distance_m",
+    "learned_agrees_with_taught", "realtime_factor_cpu",
+)  # fmt: skip
+
+
+def summarise_visits(summaries: Sequence[dict[str, Any]], seeds: Sequence[int]) -> dict[str, Any]:
+    """Across-seed figures of several visits (one ``summary`` per seed).
+
+    A single visit sees few frames filled by an artwork (3 to 250 in 3 minutes), so besides the
+    per-seed rows this pools the frames: ``expression_agreement_pooled`` is agreeing frames over
+    all filled frames, ``approach_ratio_pooled`` the total time near liked over near disliked
+    artworks (each plus 1 s, as per seed).
+    """
+    if len(summaries) != len(seeds) or not summaries:
+        raise ValueError("one summary per seed, at least one")
+    rows = [
+        {"seed": int(s), **{k: d[k] for k in SEED_COLUMNS[1:]}}
+        for s, d in zip(seeds, summaries, strict=True)
+    ]
+    frames = sum(int(d["agreement_frames"]) for d in summaries)
+    agreeing = sum((d["expression_agreement"] or 0.0) * d["agreement_frames"] for d in summaries)
+    liked = sum(d["time_near_liked_s"] for d in summaries)
+    disliked = sum(d["time_near_disliked_s"] for d in summaries)
+    ratios = np.array([d["approach_ratio"] for d in summaries])
+    return {
+        "seeds": [int(s) for s in seeds],
+        "per_seed": rows,
+        "approach_ratio_pooled": (liked + 1.0) / (disliked + 1.0),
+        "approach_ratio_median": float(np.median(ratios)),
+        "approach_ratio_min": float(ratios.min()),
+        "seeds_with_approach_ratio_above_1": int(np.sum(ratios > 1.0)),
+        "time_near_liked_s": liked,
+        "time_near_disliked_s": disliked,
+        "expression_agreement_pooled": agreeing / frames if frames else None,
+        "agreement_frames": frames,
+        "collisions": int(sum(d["collisions"] for d in summaries)),
+        "distance_m": float(sum(d["distance_m"] for d in summaries)),
     }

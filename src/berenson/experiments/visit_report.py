@@ -207,3 +207,86 @@ Green: start; black ring: end.</p><img src="map.png">
 <table><tr><th>artwork</th><th>taught</th><th>learned</th><th>seconds</th></tr>{near}</table>
 <p>Raw numbers: <a href="summary.json">summary.json</a>.</p></body></html>
 """
+
+
+def write_seeds_report(agg: dict[str, Any], out_dir: str | Path) -> dict[str, Path]:
+    """Write seeds.json, seeds.csv, seeds.png and seeds.html for :func:`summarise_visits`
+    (each seed's own report is in ``seed_<N>/``)."""
+    import csv
+    import io
+
+    from berenson.experiments.visit import SEED_COLUMNS
+    from berenson.plotting import VALUE_COLOURS, pyplot, save_figure
+
+    out = Path(out_dir)
+    files = {"json": out / "seeds.json", "csv": out / "seeds.csv", "png": out / "seeds.png", "html": out / "seeds.html"}  # fmt: skip
+    write_json(files["json"], agg)
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=list(SEED_COLUMNS), lineterminator="\n")
+    w.writeheader()
+    for r in agg["per_seed"]:
+        w.writerow({k: ("" if r[k] is None else r[k]) for k in SEED_COLUMNS})
+    write_text(files["csv"], buf.getvalue())
+
+    plt = pyplot()
+    rows = agg["per_seed"]
+    x = np.arange(len(rows))
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 3.4))
+    a1.bar(
+        x - 0.2,
+        [r["time_near_liked_s"] for r in rows],
+        0.4,
+        color=VALUE_COLOURS["positive"],
+        label="near liked",
+    )
+    a1.bar(
+        x + 0.2,
+        [r["time_near_disliked_s"] for r in rows],
+        0.4,
+        color=VALUE_COLOURS["negative"],
+        label="near disliked",
+    )
+    a1.set_xticks(x, [str(r["seed"]) for r in rows])
+    a1.set_xlabel("seed")
+    a1.set_ylabel("seconds within 2 m, facing")
+    a1.legend()
+    agree = [
+        np.nan if r["expression_agreement"] is None else r["expression_agreement"] for r in rows
+    ]
+    a2.bar(x, agree, 0.6, color="#4daf4a")
+    for i, r in enumerate(rows):
+        a2.text(i, 0.02, str(r["agreement_frames"]), ha="center", va="bottom", fontsize=8)
+    a2.set_xticks(x, [str(r["seed"]) for r in rows])
+    a2.set_ylim(0, 1.05)
+    a2.set_xlabel("seed (number: frames filled by an artwork)")
+    a2.set_ylabel("face agrees with taught value")
+    fig.tight_layout()
+    save_figure(fig, files["png"])
+
+    head = "".join(f"<th>{html.escape(k)}</th>" for k in SEED_COLUMNS)
+    body = "".join(
+        "<tr>" + "".join(
+            f"<td><a href='seed_{r['seed']}/index.html'>{r['seed']}</a></td>" if k == "seed" else f"<td>{_fmt(r[k])}</td>"
+            for k in SEED_COLUMNS
+        ) + "</tr>"
+        for r in rows
+    )  # fmt: skip
+    pooled = "".join(
+        f"<tr><th>{k}</th><td>{_fmt(agg[k])}</td></tr>"
+        for k in ("approach_ratio_pooled", "approach_ratio_median", "approach_ratio_min", "seeds_with_approach_ratio_above_1",
+                  "time_near_liked_s", "time_near_disliked_s", "expression_agreement_pooled", "agreement_frames", "collisions", "distance_m")
+    )  # fmt: skip
+    write_text(
+        files["html"],
+        f"""<!doctype html><html><head><meta charset="utf-8"><title>Berenson: {len(rows)} visits</title>
+<style>body{{font-family:sans-serif;max-width:1100px;margin:auto}} table{{border-collapse:collapse}}
+td,th{{border:1px solid #ccc;padding:2px 8px;text-align:left}} img{{max-width:100%}}</style></head><body>
+<h1>Berenson visits the museum: {len(rows)} seeds</h1>
+<p>Each seed draws the visitors' judgements, the teaching and the visit anew. Pooled figures add
+the seconds and the frames of every visit.</p>
+<h2>Pooled</h2><table>{pooled}</table>
+<h2>Per seed</h2><img src="seeds.png"><table><tr>{head}</tr>{body}</table>
+<p>Raw numbers: <a href="seeds.json">seeds.json</a>, <a href="seeds.csv">seeds.csv</a>.</p></body></html>
+""",
+    )
+    return files

@@ -165,14 +165,18 @@ class FrontEnd:
         gx = cv2.Sobel(frame, cv2.CV_32F, 1, 0, ksize=3)
         gy = cv2.Sobel(frame, cv2.CV_32F, 0, 1, ksize=3)
         # not cv2.magnitude: its SIMD path gives results that depend on memory alignment
-        return np.sqrt(gx * gx + gy * gy)
+        np.multiply(gx, gx, out=gx)
+        np.multiply(gy, gy, out=gy)
+        np.add(gx, gy, out=gx)
+        return np.sqrt(gx, out=gx)
 
     def saliency(self, grad: np.ndarray) -> np.ndarray:
         """DoG of the gradient image (centre sigma1 minus surround sigma2), rectified."""
         p = self.params
         c = cv2.GaussianBlur(grad, _ksize(p.dog_sigma1_px), p.dog_sigma1_px, borderType=cv2.BORDER_REFLECT)
         s = cv2.GaussianBlur(grad, _ksize(p.dog_sigma2_px), p.dog_sigma2_px, borderType=cv2.BORDER_REFLECT)
-        return np.maximum(c - s, 0.0)
+        np.subtract(c, s, out=c)
+        return np.maximum(c, 0.0, out=c)
 
     def focus_points(
         self, sal: np.ndarray, n: int, *, central_only: bool = False
@@ -182,7 +186,7 @@ class FrontEnd:
         p = self.params
         r = p.inhibition_radius_px
         dil = cv2.dilate(sal, _KERNEL_3X3)
-        mask = ((sal >= dil) & (sal > 0)).view(np.uint8)
+        mask = cv2.bitwise_and(cv2.compare(sal, dil, cv2.CMP_GE), cv2.compare(sal, 0.0, cv2.CMP_GT))
         if central_only:
             h, w = sal.shape
             x0 = int(np.ceil((w - 1) / 2.0 - p.central_half_width_px))
@@ -190,32 +194,32 @@ class FrontEnd:
             y0 = int(np.ceil((h - 1) / 2.0 - p.central_half_height_px))
             y1 = int(np.floor((h - 1) / 2.0 + p.central_half_height_px)) + 1
             central = np.zeros_like(mask)
-            central[max(y0, 0) : max(y1, 0), max(x0, 0) : max(x1, 0)] = 1
+            central[max(y0, 0) : max(y1, 0), max(x0, 0) : max(x1, 0)] = 255
             mask &= central
         found = cv2.findNonZero(mask)  # x, y in raster order ((m, 1, 2) or (m, 2)), or None
-        if found is None:
+        if found is None or n <= 0:
             return np.zeros((0, 2)), np.zeros(0)
         found = found.reshape(-1, 2)
         xs_i, ys_i = found[:, 0], found[:, 1]
         vals = sal[ys_i, xs_i]
-        order = np.argsort(-vals, kind="stable")  # decreasing saliency; ties in raster order
-        xs, ys, vals = xs_i[order].astype(float), ys_i[order].astype(float), vals[order]
-        alive = np.ones(len(xs), dtype=bool)
-        chosen: list[int] = []
-        r2 = r * r
-        start = 0
-        while len(chosen) < n and start < len(alive):
-            i = start + int(np.argmax(alive[start:]))  # first candidate still alive
-            if not alive[i]:
+        # Greedy selection only depends on stronger candidates, so running it on the
+        # strongest few (all ties of the weakest kept) gives the exact answer whenever they
+        # yield n points; otherwise the prefix grows.
+        m = max(4 * n, 32)
+        while True:
+            if m < len(vals):
+                thr = np.partition(vals, len(vals) - m)[len(vals) - m]
+                top = np.flatnonzero(vals >= thr)  # raster order kept
+            else:
+                top = np.arange(len(vals))
+            order = top[np.argsort(-vals[top], kind="stable")]  # decreasing; ties in raster order
+            chosen = _greedy(xs_i[order].astype(float), ys_i[order].astype(float), r, n)
+            if len(chosen) >= n or len(top) == len(vals):
                 break
-            chosen.append(i)
-            alive[i] = False
-            start = i + 1
-            tail = slice(start, None)
-            d2 = (xs[tail] - xs[i]) ** 2 + (ys[tail] - ys[i]) ** 2
-            alive[tail] &= d2 > r2
-        idx = np.asarray(chosen, dtype=np.int64)
-        return np.stack([xs[idx], ys[idx]], axis=1), vals[idx]
+            m *= 4
+        idx = order[chosen]
+        pts = np.stack([xs_i[idx].astype(float), ys_i[idx].astype(float)], axis=1)
+        return pts, vals[idx]
 
     def local_views(self, source: np.ndarray, points: np.ndarray) -> np.ndarray:
         """Log-polar views ``(k, N)`` of ``source`` around ``points``, scaled to [0, 1].
@@ -261,6 +265,28 @@ class FrontEnd:
 
 
 _KERNEL_3X3 = np.ones((3, 3), np.uint8)
+
+
+def _greedy(xs: np.ndarray, ys: np.ndarray, r: float, n: int) -> np.ndarray:
+    """Indices of up to ``n`` candidates (in the given order) taken greedily, each one
+    suppressing the later candidates within distance ``r`` of it."""
+    m = len(xs)
+    # conflict[i] as an integer bitmask over candidates (bit j: j within r of i, j > i or self)
+    dx = xs[:, None] - xs[None, :]
+    dy = ys[:, None] - ys[None, :]
+    np.multiply(dx, dx, out=dx)
+    np.multiply(dy, dy, out=dy)
+    np.add(dx, dy, out=dx)
+    conflict = np.packbits(dx <= r * r, axis=1, bitorder="little")
+    rows = conflict.tobytes()
+    w = conflict.shape[1]
+    alive = (1 << m) - 1
+    chosen: list[int] = []
+    while alive and len(chosen) < n:
+        i = (alive & -alive).bit_length() - 1  # first candidate still alive
+        chosen.append(i)
+        alive &= ~int.from_bytes(rows[i * w : (i + 1) * w], "little")
+    return np.asarray(chosen, dtype=np.int64)
 
 
 def _ksize(sigma: float) -> tuple[int, int]:
