@@ -238,6 +238,25 @@ def test_recycled_neurons_forget_their_associations():
     np.testing.assert_allclose(b.values.weights_[:5, 1], 0.3)
 
 
+def test_associate_when_full_teaches_the_nearest_neuron_without_moving_it():
+    """``when_full="associate"``: a new view's value goes to its nearest neuron, by the LMS rule
+    with ``VF = net``, and no prototype moves."""
+    p = BrainParams(saw=SAWParams(n_max=5, when_full="associate"))
+    b = Brain(p, labels=("a", "b"))
+    b.learn(IM.scene("cameraman", 160, 120), "a")
+    assert b.saw.full
+    w_saw = b.saw.weights_.copy()
+    v0 = b.values.weights_[:5].copy()
+    views = b.frontend.extract(IM.scene("coins", 160, 120), learning=True)
+    win, net = b.saw.nearest(views.views)
+    b.learn(IM.scene("coins", 160, 120), "b")
+    np.testing.assert_array_equal(b.saw.weights_, w_saw)
+    v1 = b.values.weights_[:5]
+    assert np.all(v1[np.unique(win), 1] > v0[np.unique(win), 1])  # toward b
+    untouched = np.setdiff1d(np.arange(5), win)
+    np.testing.assert_array_equal(v1[untouched], v0[untouched])
+
+
 @pytest.mark.parametrize("centre", [None, (150.0, 100.0)])
 def test_theta_l_stores_the_learned_position(centre):
     """One teaching image: theta_L of each new neuron is eps1 * theta(position as if the object

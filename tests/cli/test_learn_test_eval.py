@@ -60,7 +60,8 @@ def test_learn_writes_a_brain_and_json(toy, tmp_path, capsys):
 def test_learn_options_reach_the_brain(toy, tmp_path, capsys):
     out = tmp_path / "b.npz"
     rc, _, _ = _run(["learn", str(toy["learn"]), "-o", str(out), "--model", "om", "--labels",
-                     "negative,positive", "--normalisation-a", "0.7", "--sigma", "3", "--eps1", "0.6"],
+                     "negative,positive", "--normalisation-a", "0.7", "--sigma", "3", "--eps1", "0.6",
+                     "--when-full", "adapt", "--field", "joint"],
                     capsys)  # fmt: skip
     assert rc == 0
     b = Brain.load(out)
@@ -69,6 +70,8 @@ def test_learn_options_reach_the_brain(toy, tmp_path, capsys):
         b.params.where.normalisation_a == 0.7
         and b.params.where.sigma == 3.0
         and b.params.eps1 == 0.6
+        and b.params.saw.when_full == "adapt"
+        and b.params.where.field == "joint"
     )
 
 

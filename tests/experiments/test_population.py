@@ -166,6 +166,8 @@ def test_params_validation_names_the_field():
         pop.PopulationParams(eps1_t2=0)
     with pytest.raises(ValueError, match="n_points"):
         pop.PopulationParams(n_points=0)
+    with pytest.raises(ValueError, match="p1_images"):
+        pop.PopulationParams(p1_images="old")
 
 
 # ----------------------------------------------------------------------------- protocol
@@ -184,6 +186,24 @@ def test_plan_pairs_p1_with_p2_day_sizes(study):
     assert all(sorted(p.t1) == sorted(plans[0].t1) for p in plans)
     assert len({p.t1 for p in plans}) > 1
     assert len(plans[0].t1) == 4 * 6 and len(st.lab_check) == 4 * 2
+
+
+def test_plan_p1_can_relearn_its_own_t1_images(study):
+    new = pop.PopulationParams(n_robots=4, t1_per_object=6, check_per_object=2)
+    t1 = pop.PopulationParams(n_robots=4, t1_per_object=6, check_per_object=2, p1_images="t1")
+    st_new, plans_new = pop.plan_study(study, new, spec=STANDIN, rng=3)
+    st_t1, plans_t1 = pop.plan_study(study, t1, spec=STANDIN, rng=3)
+    assert st_new.fingerprint != st_t1.fingerprint
+    assert st_new.lab_check == st_t1.lab_check
+    for a, b in zip(plans_new, plans_t1, strict=True):
+        assert a.t1 == b.t1 and a.day == b.day and len(a.t2) == len(b.t2)
+        if b.role == "P2":
+            assert a == b  # only P1's second learning changes
+        else:
+            assert len(set(b.t2)) == len(b.t2) and set(b.t2) <= set(b.t1)
+    # the check that P1 has enough new images does not apply: 10 per object leaves none
+    many = pop.PopulationParams(n_robots=2, t1_per_object=10, check_per_object=2, p1_images="t1")
+    assert pop.plan_study(study, many, spec=STANDIN, rng=0)[1][0].role == "P1"
 
 
 def test_plan_is_seeded(study):

@@ -70,6 +70,16 @@ def test_brain_population_same_seed_same_answers_any_workers(builtin):
     assert 0.0 <= out["p1_same_answer_fraction"] <= 1.0
 
 
+def test_p1_relearning_its_t1_images_keeps_its_answers(builtin):
+    # The seed (section 6.4): a second learning in the lab only reinforces the weights, "leaving
+    # their outputs identical". True of the Brain when the SAW holds every T1 view (here 6 x 5
+    # images x 5 views = 150 < 500 neurons): each relearned view meets its own neuron again.
+    params = dataclasses.replace(PARAMS, p1_images="t1")
+    out = pop.analyse(pop.run_population(builtin, params, rng=3))
+    assert out["p1_same_answer_fraction"] == 1.0
+    assert out["p1_robots_unchanged"] == params.n_robots // 2
+
+
 def test_brain_population_on_dask(builtin, dask_cluster):
     _, client = dask_cluster
     serial = pop.run_population(builtin, PARAMS, rng=5)
@@ -83,3 +93,15 @@ def test_benchmark_quick_runs():
     figures = all_benchmarks()["population"](True)
     assert figures["robots"] == 4 and figures["local_2proc_s"] > 0
     assert "dask_speedup_1_to_2" in figures or figures.get("dask") == "not installed"
+
+
+def test_population_robots_associate_once_full_unless_told() -> None:
+    from berenson.experiments.population import POPULATION_SAW, make_brain
+    from berenson.neural.saw import SAWParams
+
+    rng = np.random.default_rng(0)
+    robot = make_brain(labels=("positive", "negative"), rng=rng)
+    assert robot.saw.params == POPULATION_SAW
+    assert POPULATION_SAW.when_full == "associate" and POPULATION_SAW.n_max == 500
+    other = make_brain(labels=("positive", "negative"), rng=rng, saw=SAWParams(when_full="adapt"))
+    assert other.saw.params.when_full == "adapt"

@@ -257,6 +257,17 @@ def test_when_full_freeze_learns_nothing():
     assert step.winner == 0 and step.vf > 0.9
 
 
+def test_when_full_associate_keeps_prototypes_and_stands_in_nearest():
+    s = _full_saw("associate")
+    before = s.weights_.copy()
+    win, net = s.nearest(FAR[None])
+    step = s.learn(FAR)
+    assert not step.recruited and not step.recycled and s.n_used == 3
+    assert step.winner == int(win[0]) and step.vf == pytest.approx(float(net[0]))
+    np.testing.assert_array_equal(s.weights_, before)
+    assert s.last_win_[step.winner] == s.step_  # it counts as the winner
+
+
 def test_copy_is_independent():
     s = _saw()
     s.learn(np.zeros(4))
@@ -282,3 +293,38 @@ def test_learning_is_deterministic():
     steps_b = [b.learn(x, vigilance=0.7) for x in xs]
     assert steps_a == steps_b
     np.testing.assert_array_equal(a.weights_, b.weights_)
+
+
+def test_when_full_redundant_recycles_the_neuron_nearest_another():
+    s = SAW(SAWParams(n_inputs=4, n_max=3, when_full="redundant", vigilance_learn=0.9))
+    a = np.array([0.0, 0.0, 0.0, 0.0], dtype=np.float32)
+    b = np.array([1.0, 1.0, 0.0, 0.0], dtype=np.float32)
+    c = np.array([1.0, 1.0, 0.6, 0.0], dtype=np.float32)  # net 0.85 with b: recruited
+    for v in (a, b, c):
+        assert s.learn(v).recruited
+    step = s.learn(np.array([0.0, 0.0, 1.0, 1.0], dtype=np.float32))  # far from all three
+    # b and c are each other's nearest (L1 0.6): the lower index, b (1), is recycled
+    assert step.recruited and step.recycled and step.winner == 1 and s.n_used == 3
+    np.testing.assert_allclose(s.weights_[1], [0, 0, 1, 1])
+    np.testing.assert_array_equal(s.weights_[0], a)
+    np.testing.assert_array_equal(s.weights_[2], c)
+
+
+def test_redundant_table_stays_exact_under_learning():
+    """The nearest-neighbour table kept step by step equals one computed from scratch."""
+    rng = np.random.default_rng(3)
+    s = SAW(SAWParams(n_inputs=16, n_max=12, when_full="redundant", vigilance_learn=0.9))
+    protos = rng.random((5, 16), dtype=np.float32)
+    for _ in range(300):  # views near a few prototypes: recycles and adaptations mix
+        x = np.clip(protos[rng.integers(5)] + rng.normal(0, 0.15, 16), 0, 1).astype(np.float32)
+        s.learn(x)
+    assert s.full and s._nn_dist is not None
+    d, _ = s._nearest_other(np.arange(s.n_used))
+    np.testing.assert_array_equal(s._nn_dist, d)
+    full = np.abs(s._w8[:12, None, :].astype(int) - s._w8[None, :12, :].astype(int)).sum(axis=2)
+    np.fill_diagonal(full, np.iinfo(np.int64).max)
+    np.testing.assert_array_equal(s._nn_dist, full.min(axis=1))
+    c = s.copy()
+    x = rng.random(16, dtype=np.float32)
+    assert c.learn(x).winner == s.learn(x).winner
+    np.testing.assert_array_equal(c.weights_, s.weights_)

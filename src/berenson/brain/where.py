@@ -106,8 +106,10 @@ def integrate(
     c = np.asarray(centres, dtype=float)
     v = np.asarray(values, dtype=float)
     ok = ~np.isnan(c)
-    g = bump(c[ok], m, sigma, circular=circular)  # (k, M)
-    return v[ok].T @ g, g.sum(axis=0)
+    if not ok.all():
+        c, v = c[ok], v[ok]
+    g = bump(c, m, sigma, circular=circular)  # (k, M)
+    return v.T @ g, g.sum(axis=0)
 
 
 def normalise(pvi: np.ndarray, support: np.ndarray, a: float) -> np.ndarray:
@@ -147,10 +149,10 @@ def decide(
         pvi = np.zeros((0, m))
     npvi = normalise(pvi, support, params.normalisation_a)
     field = compete(npvi) if model == "nm" else pvi
-    if field.size == 0 or not np.any(support > 0) or not np.any(pvi > 0):
+    if field.size == 0 or not (support > 0).any() or not (pvi > 0).any():
         return WhereResult(pvi, npvi, field, -1, -1, 0.0)
-    e, x = np.unravel_index(int(np.argmax(field)), field.shape)
-    return WhereResult(pvi, npvi, field, int(e), int(x), float(field[e, x]))
+    e, x = divmod(int(field.argmax()), field.shape[1])
+    return WhereResult(pvi, npvi, field, e, x, float(field[e, x]))
 
 
 @dataclass

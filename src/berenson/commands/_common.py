@@ -34,6 +34,8 @@ def add_brain_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--eps1", type=float, help="learning rate of the conditioning (default 0.3)")
     g.add_argument("--field", choices=("separable", "joint"),
                    help="where channel: separable x then y (the seeds, default) or joint 2-D")  # fmt: skip
+    g.add_argument("--when-full", choices=("redundant", "adapt", "replace", "associate", "freeze"),
+                   help="what the full 500-neuron SAW does with a new view (default redundant)")  # fmt: skip
 
 
 def brain_params(args: argparse.Namespace):
@@ -53,6 +55,10 @@ def brain_params(args: argparse.Namespace):
         if changes:
             where = WhereParams(**{**where.__dict__, **changes})
         kw = {"where": where, "model": args.model or "nm"}
+        if getattr(args, "when_full", None) is not None:
+            from dataclasses import replace
+
+            kw["saw"] = replace(base.saw, when_full=args.when_full)
         if getattr(args, "eps1", None) is not None:
             kw["eps1"] = args.eps1
         return base.replace(**kw)

@@ -34,9 +34,16 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     s.add_argument("--no-checks", action="store_true", help="skip the Table 1 recognition checks")
     s.add_argument("--same-order", action="store_true",
                    help="all robots learn T1 in the same order (default: each its own)")  # fmt: skip
+    s.add_argument("--p1-images", choices=("new", "t1"), default="new",
+                   help="P1's second lab learning: new images of the lab objects (default) or "
+                        "images of its own T1 learning database, relearned (the seed's "
+                        "'weights reinforced, outputs identical')")  # fmt: skip
     s.add_argument("--model", choices=("nm", "om"), default="nm", help="brain model (nm)")
     s.add_argument("--neurons", type=int, metavar="N",
                    help="SAW neurons per robot (default the seeds' 500; more keeps every lab view)")  # fmt: skip
+    s.add_argument("--when-full", choices=("associate", "redundant", "adapt", "replace", "freeze"), default="associate",
+                   help="what a robot's full SAW does with a new view (default associate: the nearest "
+                        "neuron learns the value, no prototype moves; see docs/population.md)")  # fmt: skip
     s.add_argument("--view-source", choices=("gray", "gradient"),
                    help="what the Brain's local views sample (default: the Brain's)")  # fmt: skip
     s.add_argument("--robot", metavar="MODULE:FACTORY",
@@ -110,6 +117,7 @@ def run(args: argparse.Namespace) -> int:
             n_points=args.points,
             checks=not args.no_checks,
             shuffle_t1=not args.same_order,
+            p1_images=args.p1_images,
         )
     except ValueError as exc:
         raise BerensonError(f"bad option: {exc}") from None
@@ -118,14 +126,16 @@ def run(args: argparse.Namespace) -> int:
     if args.robot:
         spec = pop.RobotSpec(args.robot)
     else:
-        options: list[tuple[str, object]] = [("model", args.model)]
-        if args.neurons is not None:
-            from berenson.neural.saw import SAWParams
+        from dataclasses import replace
 
-            try:
-                options.append(("saw", SAWParams(n_max=args.neurons)))
-            except ValueError as exc:
-                raise BerensonError(f"bad --neurons: {exc}") from None
+        options: list[tuple[str, object]] = [("model", args.model)]
+        try:
+            saw = pop.POPULATION_SAW
+            if args.neurons is not None:
+                saw = replace(saw, n_max=args.neurons)
+            options.append(("saw", replace(saw, when_full=args.when_full)))
+        except ValueError as exc:
+            raise BerensonError(f"bad --neurons: {exc}") from None
         if args.view_source is not None:
             from berenson.vision.frontend import FrontEndParams
 
@@ -211,6 +221,11 @@ def _print(s: dict, result) -> None:
     print(
         f"MAD P2 > P1 on {m['p2_more']}, P1 > P2 on {m['p1_more']}, identical {m['identical']} "
         f"of N = {m['n_trials']}; Fisher p = {s['fisher_p']:.3g}"
+    )
+    n_p1 = sum(1 for r in s["table1"] if r["role"] == "P1")
+    print(
+        f"P1 keeps {100 * s['p1_same_answer_fraction']:.1f} % of its answers from P "
+        f"({s['p1_robots_unchanged']} of {n_p1} robots unchanged)"
     )
     lab = s["lab_recognition"]
     if lab["before"] is not None:

@@ -48,6 +48,7 @@ from berenson.experiments.population_stats import (
     summarise,
 )
 from berenson.io import write_json
+from berenson.neural.saw import SAWParams
 
 RESULT_VERSION = 1
 
@@ -74,8 +75,11 @@ class PopulationParams:
     n_points: int = 200
     shuffle_t1: bool = True
     checks: bool = True
+    p1_images: str = "new"
 
     def __post_init__(self) -> None:
+        if self.p1_images not in ("new", "t1"):
+            raise ValueError(f"p1_images must be 'new' or 't1', got {self.p1_images!r}")
         if self.n_robots < 2 or self.n_robots % 2:
             raise ValueError(f"n_robots must be even and >= 2 (P1/P2 pairs), got {self.n_robots}")
         for name in ("eps1_t1", "eps1_t2"):
@@ -88,6 +92,16 @@ class PopulationParams:
             raise ValueError(f"check_per_object must be >= 0, got {self.check_per_object}")
         if not (1 <= self.n_points <= 10_000):
             raise ValueError(f"n_points must be in [1, 10000], got {self.n_points}")
+
+
+#: The population robots' SAW: the seeds' 500 neurons; once full, a new view teaches its
+#: nearest neuron's associations and moves no prototype (``when_full="associate"``). The seed's
+#: analysis of the study (Paladyn section 6.4) assumes that a second lab learning "only
+#: reinforces the weights, leaving their outputs identical", which a prototype that moves
+#: with every new view cannot give: on the dev data "adapt" and the Brain's default
+#: "redundant" changed P1's answers as much as P2's (Fisher p = 1, 0.33); see
+#: docs/population.md.
+POPULATION_SAW = SAWParams(when_full="associate")
 
 
 @dataclass(frozen=True)
@@ -117,12 +131,14 @@ class RobotSpec:
 
 
 def make_brain(*, labels: Sequence[str], rng: np.random.Generator, **options: Any) -> Robot:
-    """The default robot: a :class:`berenson.brain.Brain` with ``BrainParams(**options)``.
+    """The default robot: a :class:`berenson.brain.Brain` with ``BrainParams(**options)``;
+    without a ``saw`` option its SAW is :data:`POPULATION_SAW`.
 
     The Brain is deterministic, so ``rng`` is unused: robots differ by their history only.
     """
     from berenson.brain import Brain, BrainParams
 
+    options.setdefault("saw", POPULATION_SAW)
     try:
         params = BrainParams(**options)
     except (TypeError, ValueError) as exc:
@@ -198,7 +214,18 @@ def plan_study(
             raise BerensonError(f"day {day} has no images", path=data.museum.source)
         r_gen = np.random.default_rng(np.random.SeedSequence(root, spawn_key=(1, k)))
         order = tuple(int(i) for i in (r_gen.permutation(t1) if params.shuffle_t1 else t1))
-        if role == 0:
+        if role == 0 and params.p1_images == "t1":
+            # P1 goes on learning its own lab learning database (the seed's "two episodes of
+            # learning in the laboratory environment"): as many T1 images as its partner's day.
+            if len(t1) < len(day_idx):
+                raise BerensonError(
+                    f"P1 relearns {len(day_idx)} of its {len(t1)} T1 images for day {day}: "
+                    "raise t1_per_object",
+                    path=data.lab.source,
+                )
+            t2 = tuple(int(i) for i in r_gen.choice(t1, size=len(day_idx), replace=False))
+            plans.append(RobotPlan(k, "P1", day, order, t2, (root, k)))
+        elif role == 0:
             if len(pool) < len(day_idx):
                 raise BerensonError(
                     f"the lab has {len(pool)} images left for P1's second learning, day {day} "
@@ -241,9 +268,12 @@ def _fingerprint(
     data: StudyData, params: PopulationParams, spec: RobotSpec, labels: Sequence[str], root: int
 ) -> str:
     h = hashlib.sha256()
+    pd = asdict(params)
+    if pd["p1_images"] == "new":
+        del pd["p1_images"]  # runs made before the field existed keep their fingerprint
     payload = {
         "version": RESULT_VERSION,
-        "params": asdict(params),
+        "params": pd,
         "spec": spec.describe(),
         "labels": list(labels),
         "root": root,

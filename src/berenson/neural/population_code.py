@@ -6,6 +6,7 @@ Used by the where channel: ``theta`` codes a focus point's position across the i
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -68,12 +69,21 @@ def bump(centre: np.ndarray | float, n: int, sigma: float, *, circular: bool = F
     With ``circular`` the distance wraps around (``min(|m - c|, n - |m - c|)``).
     """
     c = np.asarray(centre, dtype=float)
-    m = np.arange(n, dtype=float)
-    diff = m - c[..., None]
+    diff = _arange(n) - c[..., None]
     if circular:
-        diff = np.abs(diff) % n
-        diff = np.minimum(diff, n - diff)
-    return np.exp(-(diff**2) / (2.0 * sigma**2))
+        np.abs(diff, out=diff)
+        np.remainder(diff, n, out=diff)
+        np.minimum(diff, n - diff, out=diff)
+    np.square(diff, out=diff)
+    diff /= -(2.0 * sigma**2)
+    return np.exp(diff, out=diff)
+
+
+@functools.lru_cache(maxsize=32)
+def _arange(n: int) -> np.ndarray:
+    a = np.arange(n, dtype=float)
+    a.flags.writeable = False
+    return a
 
 
 def circ(x: np.ndarray | int, n: int) -> np.ndarray:

@@ -13,21 +13,31 @@ A view exactly at the boundary (``net == gamma``) is *not* recognised (H is stri
 
 When all ``n_max`` neurons are used (the seeds' cap is 500), ``when_full`` decides:
 
-- ``"adapt"`` (default): no recruitment; the nearest neuron adapts as a k-means centre,
+- ``"redundant"`` (default): the most redundant neuron is recycled for the new view: the one
+  whose nearest other neuron is closest (L1 on the 8-bit weights; ties to the lowest index).
+  Its associations elsewhere (LMS weights) must be reset by the owner: see
+  ``SAWStep.recycled``. The memory stays spread over what was seen, whatever the order of
+  teaching. Chosen as the default on measurements (dev scenes, seed 0, 1300 test images;
+  simulated visit, seeds 0-7): with shuffled learning (the recognition protocol, 650 views)
+  NM label / located rose from 46.2/28.5 % ("adapt") to 47.0/29.3 on COIL and from
+  54.9/40.1 to 60.2/44.5 on paintings; under sequential teaching (the visit, ~845 views,
+  artwork after artwork) the face agreed with the taught value in 96.2 % of 769 frames
+  (0.87-0.99 per seed) against 95.5 % of 650 (0.25-0.99) with "adapt", and the robot was
+  near liked artworks in every visit.
+- ``"adapt"``: no recruitment; the nearest neuron adapts as a k-means centre,
   ``dW = eps * (I - W) * (1 - net)`` (the vigilance gate is ignored, so a far input moves the
   prototype by at most the share ``1 - net`` of its mismatch instead of overwriting it).
-  Old categories drift rather than disappear, and their associations stay meaningful. The
-  step reports ``vf = net`` (the nearest neuron stands in as the winner, so its associations,
-  e.g. the value LMS, still learn).
-  Chosen as the default because teaching is sequential (artwork after artwork): in the
-  simulated visit (845 teaching views) the face agreed with the taught value in 0.33-0.99 of
-  the frames over seeds 0-3 with "adapt", 0.0-0.41 with "replace", which forgets the
-  artworks taught first.
-- ``"replace"``: the least recently winning neuron is recycled for the new view (its
-  associations elsewhere, e.g. LMS weights, must be reset by the owner: see
-  ``SAWStep.recycled``). The brain forgets what it has not used for longest: with shuffled
-  learning (the recognition protocol, 650 views) this scored 54 % label vs 47 % for "adapt"
-  on a dev COIL subset, but a sequential teaching loses whole early objects.
+  Old categories drift rather than disappear. The step reports ``vf = net`` (the nearest
+  neuron stands in as the winner, so its associations, e.g. the value LMS, still learn).
+  About 150 of the 500 neurons end up with mixed values and positions.
+- ``"replace"``: the least recently winning neuron is recycled for the new view (associations
+  reset by the owner). With shuffled learning it scores like "redundant", but a sequential
+  teaching loses whole early objects (label 5-6 % on the first three objects taught, against
+  40-48 % with "redundant").
+- ``"associate"``: the prototypes stay as they are; the nearest neuron stands in as the
+  winner (``vf = net``) so its associations (value, learned position) keep learning. What
+  the seeds' population study assumes of a long-trained robot: relearning known objects
+  "only reinforces the weights", so the answers stay; new values retune the associations.
 - ``"freeze"``: nothing is learned; the view is only categorised.
 
 Distances are searched on an 8-bit copy of the weights with OpenCV (fast); the three nearest
@@ -43,7 +53,7 @@ from typing import Literal
 import cv2
 import numpy as np
 
-WhenFull = Literal["adapt", "replace", "freeze"]
+WhenFull = Literal["adapt", "replace", "redundant", "associate", "freeze"]
 
 
 @dataclass(frozen=True)
@@ -60,7 +70,7 @@ class SAWParams:
         Adaptation rate of the winner (the seeds' eq. 3 has none, i.e. 1).
     vigilance_learn, vigilance_test : float
         gamma in learning mode (0.98) and test mode (0.78).
-    when_full : {"adapt", "replace", "freeze"}
+    when_full : {"adapt", "replace", "redundant", "associate", "freeze"}
         Behaviour once ``n_max`` neurons are recruited (see module doc).
     """
 
@@ -69,7 +79,7 @@ class SAWParams:
     eps: float = 1.0
     vigilance_learn: float = 0.98
     vigilance_test: float = 0.78
-    when_full: WhenFull = "adapt"
+    when_full: WhenFull = "redundant"
 
     def __post_init__(self) -> None:
         if self.n_inputs < 1:
@@ -82,8 +92,11 @@ class SAWParams:
             v = getattr(self, name)
             if not 0.0 <= v <= 1.0:
                 raise ValueError(f"{name} must be in [0, 1], got {v}")
-        if self.when_full not in ("adapt", "replace", "freeze"):
-            raise ValueError(f"when_full must be adapt, replace or freeze, got {self.when_full!r}")
+        if self.when_full not in ("adapt", "replace", "redundant", "associate", "freeze"):
+            raise ValueError(
+                "when_full must be adapt, replace, redundant, associate or freeze, "
+                f"got {self.when_full!r}"
+            )
 
 
 def net_activity(weights: np.ndarray, pattern: np.ndarray) -> np.ndarray:
@@ -132,6 +145,10 @@ class SAW:
         self.n_used_ = 0
         self.last_win_ = np.zeros(p.n_max, dtype=np.int64)  # step of last win (for "replace")
         self.step_ = 0
+        # "redundant": 8-bit L1 distance of each neuron to its nearest other neuron, and which
+        # neuron that is; built when first needed, then kept up to date weight change by change
+        self._nn_dist: np.ndarray | None = None
+        self._nn_idx: np.ndarray | None = None
 
     # -- state -------------------------------------------------------------------------
     @property
@@ -153,6 +170,7 @@ class SAW:
         self.weights_[: len(w)] = w
         self.n_used_ = len(w)
         self._w8[: len(w)] = _quantise(w)
+        self._nn_dist = self._nn_idx = None
 
     # -- recognition -------------------------------------------------------------------
     def nearest(self, patterns: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -211,13 +229,19 @@ class SAW:
                 self._store(j, x)
                 self.last_win_[j] = self.step_
                 return SAWStep(winner=j, net=1.0, vf=1.0, recruited=True)
-            if p.when_full == "replace":
-                j = int(np.argmin(self.last_win_[: self.n_used_]))
+            if p.when_full in ("replace", "redundant"):
+                if p.when_full == "replace":
+                    j = int(np.argmin(self.last_win_[: self.n_used_]))
+                else:
+                    j = self._most_redundant()
                 self._store(j, x)
                 self.last_win_[j] = self.step_
                 return SAWStep(winner=j, net=1.0, vf=1.0, recruited=True, recycled=True)
             if p.when_full == "freeze":
                 return SAWStep(winner=win, net=net, vf=0.0, recruited=False)
+            if p.when_full == "associate":
+                self.last_win_[win] = self.step_
+                return SAWStep(winner=win, net=net, vf=net, recruited=False)
             # "adapt": k-means step of the nearest neuron, gate ignored
             self._adapt(win, x, 1.0 - net)
             return SAWStep(winner=win, net=net, vf=net, recruited=False)
@@ -230,10 +254,51 @@ class SAW:
         w += (self.params.eps * (x - w) * gain).astype(np.float32)
         self._w8[win] = _quantise(w)
         self.last_win_[win] = self.step_
+        self._moved(win)
 
     def _store(self, j: int, x: np.ndarray) -> None:
         self.weights_[j] = x
         self._w8[j] = _quantise(x)
+        self._moved(j)
+
+    # -- "redundant": nearest-neighbour distances between neurons ----------------------
+    def _nearest_other(self, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """8-bit L1 distance and index of the nearest other neuron of each neuron in ``rows``."""
+        n = self.n_used_
+        if n < 2:
+            return np.full(len(rows), np.iinfo(np.int64).max), np.full(len(rows), -1)
+        d, idx = cv2.batchDistance(
+            self._w8[rows], self._w8[:n], cv2.CV_32S, normType=cv2.NORM_L1, K=2
+        )
+        d, idx = d.astype(np.int64), idx.astype(np.int64)
+        # the nearest is the neuron itself unless another one is identical to it
+        first_self = idx[:, 0] == rows
+        return np.where(first_self, d[:, 1], d[:, 0]), np.where(first_self, idx[:, 1], idx[:, 0])
+
+    def _moved(self, j: int) -> None:
+        """Keep the nearest-neighbour table right after neuron ``j`` changed."""
+        if self._nn_dist is None:
+            return
+        n = self.n_used_
+        if n > len(self._nn_dist):  # a neuron was recruited: extend, it is computed below
+            self._nn_dist = np.resize(self._nn_dist, n)
+            self._nn_idx = np.resize(self._nn_idx, n)
+        w8 = self._w8[:n]
+        diff = cv2.absdiff(w8, np.broadcast_to(self._w8[j], w8.shape).copy())
+        row = cv2.reduce(diff, 1, cv2.REDUCE_SUM, dtype=cv2.CV_32S)[:, 0].astype(np.int64)
+        row[j] = np.iinfo(np.int64).max
+        lost = np.flatnonzero(self._nn_idx[:n] == j)  # their nearest moved: search again
+        closer = row < self._nn_dist[:n]
+        self._nn_dist[:n] = np.where(closer, row, self._nn_dist[:n])
+        self._nn_idx[:n] = np.where(closer, j, self._nn_idx[:n])
+        fix = np.union1d(lost[lost != j], [j])
+        self._nn_dist[fix], self._nn_idx[fix] = self._nearest_other(fix)
+
+    def _most_redundant(self) -> int:
+        if self._nn_dist is None or len(self._nn_dist) != self.n_used_:
+            rows = np.arange(self.n_used_)
+            self._nn_dist, self._nn_idx = self._nearest_other(rows)
+        return int(np.argmin(self._nn_dist))
 
     def copy(self) -> SAW:
         """An independent copy (same parameters, copied state)."""
@@ -243,6 +308,8 @@ class SAW:
         new.n_used_ = self.n_used_
         new.last_win_ = self.last_win_.copy()
         new.step_ = self.step_
+        if self._nn_dist is not None:
+            new._nn_dist, new._nn_idx = self._nn_dist.copy(), self._nn_idx.copy()
         return new
 
 
