@@ -306,6 +306,22 @@ def test_missing_image_fails_before_any_robot(study_dir, tmp_path):
     assert not (tmp_path / "o" / "robots").exists()
 
 
+def test_corrupt_image_fails_before_any_robot_on_dask(study_dir, tmp_path, dask_cluster):
+    """On a cluster the workers check the images (they are what reads them): still before
+    any robot, still naming the file and the CSV."""
+    _, client = dask_cluster
+    img = study_dir / "img"
+    cut = img / "cut_for_dask.png"
+    raw = (img / "obj3.png").read_bytes()
+    cut.write_bytes(raw[: len(raw) // 2])
+    bad = study_dir / "lab_cut.csv"
+    bad.write_text((study_dir / "lab.csv").read_text().replace("img/obj3.png", "img/cut_for_dask.png"))
+    data = ds.load_study(bad, study_dir / "museum.csv", study_dir / "tests.csv")
+    with pytest.raises(BerensonError, match="cut_for_dask.png.*lab_cut.csv"):
+        pop.run_population(data, SMALL, spec=STANDIN, rng=0, scheduler=client, out_dir=tmp_path / "o")
+    assert not list((tmp_path / "o").glob("robots/*.json"))
+
+
 def test_too_few_lab_images_for_p1_is_clear(study):
     params = pop.PopulationParams(n_robots=2, t1_per_object=10, check_per_object=2)
     with pytest.raises(BerensonError, match="P1"):

@@ -336,6 +336,19 @@ def _chunks(items: Sequence[Any], n: int) -> list[Sequence[Any]]:
     return [items[i : i + size] for i in range(0, len(items), size)]
 
 
+def _view_chunks(keys: Sequence[tuple[str, Any, int | None, bool]], n: int) -> list[list]:
+    """``keys`` dealt into ``n`` chunks of about equal cost: a test scan (up to 200 points)
+    costs far more than a learning view (5 points), so contiguous slices are unbalanced."""
+    n = max(1, min(n, len(keys)))
+    by_cost = sorted(keys, key=lambda k: -(k[2] or 0))  # stable: same keys, same chunks
+    return [by_cost[i::n] for i in range(n)]
+
+
+def _check_task(refs: Sequence[str], where: str) -> None:
+    """A cluster task: the images of one chunk load (same check as before a local run)."""
+    check_images(refs, where=where)
+
+
 def _brain_frontend(study: Study) -> Any:
     """The front-end parameters of the study's robots, or None if they are not Brains."""
     probe = study.spec.build(study.labels, np.random.default_rng(0))
@@ -647,7 +660,12 @@ def _processes(
 
 
 def _dask(
-    study: Study, todo: Sequence[RobotPlan], scheduler: Any, max_retries: int, stats: dict
+    study: Study,
+    todo: Sequence[RobotPlan],
+    scheduler: Any,
+    max_retries: int,
+    stats: dict,
+    check_refs: Sequence[tuple[list[str], str]] = (),
 ) -> Iterator[tuple[RobotPlan, dict]]:
     try:
         from distributed import Client, as_completed
@@ -669,11 +687,17 @@ def _dask(
     try:
         remote = client.scatter(study, broadcast=True, hash=False)
         parts: list[Any] = []
+        n_workers = max(1, len(client.scheduler_info().get("workers", {})))
         fe = _brain_frontend(study) if todo else None
         if fe is not None:
-            n_workers = max(1, len(client.scheduler_info().get("workers", {})))
             keys = needed_views(study, todo, fe)
-            parts = client.map(compute_views, _chunks(keys, 2 * n_workers), pure=False)
+            parts = client.map(compute_views, _view_chunks(keys, 2 * n_workers), pure=False)
+        # The images are checked on the cluster (which is what reads them), before any robot:
+        # each robot task waits for every check.
+        for refs, where in check_refs if todo else ():
+            parts += client.map(
+                _check_task, _chunks(refs, 2 * n_workers), where=where, pure=False
+            )
         futs = {}
         for p in todo:
             f = client.submit(
@@ -721,7 +745,7 @@ def _precompute_local(study: Study, todo: Sequence[RobotPlan], workers: int) -> 
         with ProcessPoolExecutor(
             max_workers=workers, mp_context=ctx, initializer=_init_worker, initargs=(None,)
         ) as pool:
-            for part in pool.map(compute_views, _chunks(keys, 4 * workers)):
+            for part in pool.map(compute_views, _view_chunks(keys, 4 * workers)):
                 _PRELOADED.update(part)
     except BrokenProcessPool:
         pass  # a worker died: the robot workers compute what is missing themselves
@@ -813,10 +837,14 @@ def run_population(
         raise BerensonError(f"workers must be >= 1, got {workers}")
     t0 = time.perf_counter()
     study, plans = plan_study(data, params, spec=spec, rng=rng)
-    if check_files:
-        check_images([s.image for s in data.lab.samples], where=data.lab.source or "lab")
-        check_images([s.image for s in data.museum.samples], where=data.museum.source or "museum")
-        check_images([g.image for g in data.tests], where="tests")
+    check_refs = [
+        (list(dict.fromkeys(s.image for s in data.lab.samples)), data.lab.source or "lab"),
+        (list(dict.fromkeys(s.image for s in data.museum.samples)), data.museum.source or "museum"),
+        (list(dict.fromkeys(g.image for g in data.tests)), "tests"),
+    ] if check_files else []  # fmt: skip
+    if scheduler is None:
+        for refs, where in check_refs:
+            check_images(refs, where=where)
     out = Path(out_dir) if out_dir is not None else None
     done: dict[int, dict] = {}
     if out is not None:
@@ -826,7 +854,8 @@ def run_population(
     stats = {"retried": 0}
     result = PopulationResult(study, plans, resumed=len(done))
     try:
-        _run(study, todo, out, done, workers, scheduler, max_retries, stats, progress, len(plans))
+        _run(study, todo, out, done, workers, scheduler, max_retries, stats, progress, len(plans),
+             check_refs if scheduler is not None else [])  # fmt: skip
     finally:
         _PRELOADED.clear()
     result.robots = [done[p.index] for p in plans]
@@ -846,11 +875,12 @@ def _run(
     stats: dict,
     progress: bool,
     total: int,
+    check_refs: Sequence[tuple[list[str], str]] = (),
 ) -> None:
     with contextlib.ExitStack() as stack:
         tick = stack.enter_context(_progress(progress, total, total - len(todo)))
         if scheduler is not None:
-            it = _dask(study, todo, scheduler, max_retries, stats)
+            it = _dask(study, todo, scheduler, max_retries, stats, check_refs)
         elif workers > 1 and len(todo) > 1:
             stack.enter_context(_one_cv2_thread())
             _precompute_local(study, todo, workers)
