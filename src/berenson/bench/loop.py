@@ -29,6 +29,21 @@ def bench_loop(quick: bool) -> dict[str, float | int | str]:
     motor loop and world without vision (the part this area owns). Component times are CPU
     milliseconds per call. ``motor_tick_vs_baseline`` = motor tick time / baseline workload.
     """
+    import cv2
+
+    from berenson.world.museum import default_museum
+
+    museum = default_museum()
+    visit_s = 5.0 if quick else 60.0
+    threads = cv2.getNumThreads()
+    cv2.setNumThreads(1)  # "on one core": OpenCV would otherwise use every core
+    try:
+        return _bench_loop(quick, museum, visit_s)
+    finally:
+        cv2.setNumThreads(threads)
+
+
+def _bench_loop(quick: bool, museum, visit_s: float) -> dict[str, float | int | str]:
     from berenson.brain import Brain, BrainParams
     from berenson.experiments.visit import (
         LABELS,
@@ -39,11 +54,8 @@ def bench_loop(quick: bool) -> dict[str, float | int | str]:
     )
     from berenson.motor.controller import MotorController, MotorParams
     from berenson.world.camera import get_camera
-    from berenson.world.museum import default_museum
     from berenson.world.sim import SimRobot
 
-    museum = default_museum()
-    visit_s = 5.0 if quick else 60.0
     small = dict(teach_distances_m=(2.0,), teach_offsets_m=(0.0,), neutral_views=4, snapshots=0)
     out: dict[str, float | int | str] = {}
     for key, hz in (("realtime_factor", 15.0), ("realtime_factor_vision_5hz", 5.0)):
