@@ -283,9 +283,15 @@ def run_visit(
     snapshots: list[dict[str, Any]] = []
     eps = 1e-9
     n_vision = 0
+    truth_now: tuple[float, list] = (-1.0, [])
     while t < params.visit_s - eps:
         if next_v <= t + eps:
-            img = robot.read_camera()
+            if next_s <= t + eps and _facing_near(museum, robot.pose, 4.0):
+                # the metrics sample below needs the ground truth of this very view: one render
+                frame = robot.read_camera_frame()
+                img, truth_now = frame.image, (t, frame.truth)
+            else:
+                img = robot.read_camera()
             ans = brain.answer(img)
             n_vision += 1
             heading = robot.read_compass()
@@ -331,7 +337,7 @@ def run_visit(
                 near_s[aid] += dt_s
             # Ground truth is costly: ask only when something may fill the view.
             if _facing_near(museum, robot.pose, 4.0):
-                truth = robot.ground_truth()
+                truth = truth_now[1] if truth_now[0] == t else robot.ground_truth()
                 if (
                     truth
                     and truth[0].fraction_of_view >= params.fill_fraction

@@ -394,32 +394,46 @@ class Camera:
         fpx, cy, eye = self._f, p.height_px / 2, p.eye_height_m
         top = (cy - fpx * (self._top[k] - eye) / z).astype(np.float32)
         bot = (cy - fpx * (self._bottom[k] - eye) / z).astype(np.float32)
-        Y = self._y
-        m = (Y >= top[None, :]) & (Y < bot[None, :])
-        rows, ci = np.nonzero(m)
-        if len(rows) == 0:
+        Yc = self._y[:, 0]
+        # Only the rows some column covers (pixel centre y + 0.5 in [top, bot)).
+        r0 = int(np.searchsorted(Yc, top.min(), side="left"))
+        r1 = int(np.searchsorted(Yc, bot.max(), side="left"))
+        if r1 <= r0:
             return
+        Y = self._y[r0:r1]
+        m = (Y >= top[None, :]) & (Y < bot[None, :])
+        if not m.any():
+            return
+        if ids is not None:
+            col_top[cols] = top
+            col_bot[cols] = bot
         span = np.maximum(bot - top, 1e-6)
         S = p.texture_px
         lev = np.clip(np.floor(np.log2(np.maximum(S / span, 1.0))), 0, self._levels - 1).astype(
             np.int64
         )
         side = S >> lev
-        kc, lc, sc = k[ci], lev[ci], side[ci]
-        v = (Y[rows, 0] - top[ci]) / span[ci]
-        vi = np.minimum((v * sc).astype(np.int64), sc - 1)
-        ui = np.minimum((u[ci] * sc).astype(np.int64), sc - 1)
-        idx = self._lvl_off[lc] + (kc * sc + vi) * sc + ui
-        light = (
-            (self._light * np.float32(gain))[kc]
-            * self._fall(z[ci]).astype(np.float32)
-            * (1.08 - 0.16 * v.astype(np.float32))
-        )
-        img[rows, cols[ci]] = self._tex[idx] * light
-        if ids is not None:
-            ids[rows, cols[ci]] = kc
-            col_top[cols] = top
-            col_bot[cols] = bot
+        v = (Y - top[None, :]) / span[None, :]  # (rows, cols) float32
+        vi = np.minimum((v * side[None, :]).astype(np.int64), side - 1)
+        ui = np.minimum((u * side).astype(np.int64), side - 1)
+        base = self._lvl_off[lev] + k * side * side + ui  # per column
+        idx = base[None, :] + vi * side[None, :]
+        col_light = (self._light * np.float32(gain))[k] * self._fall(z).astype(np.float32)
+        light = col_light[None, :] * (1.08 - 0.16 * v)
+        vals = self._tex[np.where(m, idx, 0)] * light
+        c0, c1 = int(cols[0]), int(cols[-1]) + 1
+        if c1 - c0 == len(cols):  # contiguous columns: write through a view
+            np.copyto(img[r0:r1, c0:c1], vals, where=m)
+            if ids is not None:
+                np.copyto(ids[r0:r1, c0:c1], np.broadcast_to(k.astype(np.int16), m.shape), where=m)
+        else:
+            sub = img[r0:r1][:, cols]
+            np.copyto(sub, vals, where=m)
+            img[r0:r1, cols] = sub
+            if ids is not None:
+                sid = ids[r0:r1][:, cols]
+                np.copyto(sid, np.broadcast_to(k.astype(np.int16), m.shape), where=m)
+                ids[r0:r1, cols] = sid
 
     def _truth(
         self, pose: Pose, ids: np.ndarray, cols_tb: tuple[np.ndarray, np.ndarray]

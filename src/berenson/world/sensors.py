@@ -14,7 +14,7 @@ import numpy as np
 
 from berenson._rng import RngLike, as_generator
 from berenson.body.robot import Pose, RangeScan
-from berenson.world.geometry import ray_circles, ray_segments
+from berenson.world.geometry import point_segment_distance, ray_circles, ray_segments
 
 
 @dataclass(frozen=True)
@@ -123,6 +123,11 @@ class RangeSensors:
         origins[len(mount) :] = c + p.laser_forward_m * np.array([math.cos(th), math.sin(th)])
         beam = self._beam + th
         dirs = np.stack([np.cos(beam), np.sin(beam)], axis=1)
+        # Only segments within reach can give a reading below the maximum (the sensors sit at
+        # most body_radius_m from the centre): the same readings, fewer ray-segment pairs.
+        if len(segments):
+            reach = p.body_radius_m + max(p.infrared_max_m, p.ultrasonic_max_m, p.laser_max_m)
+            segments = segments[point_segment_distance(c[None, :], segments)[0] <= reach]
         t, _, _ = ray_segments(origins, dirs, segments, t_min=0.0)
         if circles is not None and len(circles):
             tc, _ = ray_circles(origins, dirs, circles[:, :2], circles[:, 2])
