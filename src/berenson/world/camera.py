@@ -11,6 +11,7 @@ offset. The renderer also returns the ground truth of what is visible where.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -128,6 +129,7 @@ class Camera:
         W, H = p.width_px, p.height_px
         self._f = p.focal_px
         self._s = ((np.arange(W) + 0.5 - W / 2) / self._f).astype(np.float64)
+        self._s_max = float(np.abs(self._s).max())
         self._y = (np.arange(H, dtype=np.float32) + 0.5)[:, None]
         cy = H / 2
         # Floor and ceiling shade by row (distance fades towards the horizon).
@@ -258,9 +260,9 @@ class Camera:
         cam, fw, rt = camera_pose(pose, p)
         dirs = fw[None, :] + self._s[:, None] * rt[None, :]  # forward component 1: t is depth
 
-        t_all, u_all = ray_hits(cam, dirs, self._all)
+        near = self._hits(cam, fw, rt, dirs)
         nw, npt = self._n_w, self._n_p
-        z_w, iw, _ = nearest(t_all, u_all, 0, nw)
+        z_w, iw, _ = near(0, nw)
         z_w = np.where(np.isfinite(z_w), z_w, 1e3)
         wall_col = np.where(iw >= 0, self._wall_shade[np.maximum(iw, 0)], p.wall_gray) * (
             gain * self._fall(z_w)
@@ -270,17 +272,25 @@ class Camera:
         Y = self._y
         img = np.empty((H, W), dtype=np.float32)
         img[:] = wall_col.astype(np.float32)[None, :]
-        # cv2.copyTo with a mask is several times faster than a broadcasting np.where.
-        cv2.copyTo(
-            self._ceil_full * np.float32(gain) if gain != 1.0 else self._ceil_full,
-            (Y < top_w[None, :]).view(np.uint8),
-            img,
-        )
-        cv2.copyTo(
-            self._floor_full * np.float32(gain) if gain != 1.0 else self._floor_full,
-            (Y >= bot_w[None, :]).view(np.uint8),
-            img,
-        )
+        # cv2.copyTo with a mask is several times faster than a broadcasting np.where; each
+        # works on the band of rows it can touch (writing through the row-slice view).
+        Yc = Y[:, 0]
+        rc = int(np.searchsorted(Yc, top_w.max(), side="left"))
+        if rc > 0:
+            ceil = self._ceil_full[:rc]
+            cv2.copyTo(
+                ceil * np.float32(gain) if gain != 1.0 else ceil,
+                (Y[:rc] < top_w[None, :]).view(np.uint8),
+                img[:rc],
+            )
+        rf = int(np.searchsorted(Yc, bot_w.min(), side="left"))
+        if rf < H:
+            floor = self._floor_full[rf:]
+            cv2.copyTo(
+                floor * np.float32(gain) if gain != 1.0 else floor,
+                (Y[rf:] >= bot_w[None, :]).view(np.uint8),
+                img[rf:],
+            )
 
         ids = np.full((H, W), -1, dtype=np.int16) if want_truth else None
         col_top = np.full(W, np.inf, dtype=np.float32) if want_truth else None
@@ -288,7 +298,7 @@ class Camera:
 
         # Paintings: hit no further than their wall, seen from the front.
         if npt:
-            z_a, ia, ua = nearest(t_all, u_all, nw, nw + npt)
+            z_a, ia, ua = near(nw, nw + npt)
             ia_c = np.maximum(ia, 0)
             facing = np.einsum("ij,ij->i", dirs, self._paint_n[ia_c]) < 0
             cols = np.nonzero((ia >= 0) & (z_a <= z_w + 0.05) & facing)[0]
@@ -297,7 +307,7 @@ class Camera:
                 self._draw_textured(img, ids, col_top, col_bot, cols, k, z_a[cols], ua[cols], gain)
 
         # Low things and people, nearer than the wall: drawn over the wall from the floor up.
-        z_l, il, ul = nearest(t_all, u_all, nw + npt, len(self._all))
+        z_l, il, ul = near(nw + npt, len(self._all))
         if people is not None and len(people):
             ppl = np.asarray(people, dtype=np.float64).reshape(-1, 3)
             z_p, ip = ray_circles(cam[None, :], dirs, ppl[:, :2], ppl[:, 2])
@@ -376,6 +386,34 @@ class Camera:
             img += self._noise[off : off + n].reshape(H, W)
         np.clip(img, 0, 255, out=img)
         return img.astype(np.uint8), ids, (col_top, col_bot)
+
+    def _hits(
+        self, cam: np.ndarray, fw: np.ndarray, rt: np.ndarray, dirs: np.ndarray
+    ) -> Callable[[int, int], tuple[np.ndarray, np.ndarray, np.ndarray]]:
+        """:func:`ray_hits` of every column's ray on the segments some ray can reach (not
+        behind the camera, not wholly outside the field of view: the others' ``t`` is ``inf``
+        anyway). Returns ``nearest(lo, hi)``: :func:`nearest` over segments ``lo:hi``."""
+        rel = self._all.reshape(-1, 2, 2) - cam[None, None, :]
+        f = rel @ fw
+        lat = rel @ rt
+        sm = self._s_max
+        kept = np.flatnonzero(
+            ~(
+                (f <= 0).all(axis=1)
+                | (lat - sm * f > 1e-9).all(axis=1)
+                | (lat + sm * f < -1e-9).all(axis=1)
+            )
+        )
+        ts, us = ray_hits(cam, dirs, self._all[kept])
+
+        def near(lo: int, hi: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+            a, b = (int(i) for i in np.searchsorted(kept, [lo, hi]))
+            tb, i, ub = nearest(ts, us, a, b)  # kept is sorted: lo:hi is the block a:b
+            if b <= a:
+                return tb, i, ub
+            return tb, np.where(i >= 0, kept[a + np.maximum(i, 0)] - lo, -1), ub
+
+        return near
 
     def _draw_textured(
         self,
