@@ -212,3 +212,69 @@ def test_truth_is_always_inside_the_frame(museum, x: float, y: float, theta: flo
         )
         assert t.apparent_width_px > 0 and 0 < t.fraction_of_view <= 1
         assert t.artwork_id in museum.artwork_ids and t.distance_m > 0
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.floats(0.5, 39.5), st.floats(0.5, 19.5), st.floats(-math.pi, math.pi))
+def test_culled_ray_cast_equals_casting_on_every_segment(museum, x, y, theta) -> None:
+    """Skipping the segments no ray can reach changes no nearest hit."""
+    from berenson.world.camera import get_camera
+    from berenson.world.geometry import nearest, ray_hits
+
+    cam = get_camera(museum, CLEAN)
+    c, fw, rt = camera_pose(Pose(x, y, theta), CLEAN)
+    dirs = fw[None, :] + cam._s[:, None] * rt[None, :]
+    near = cam._hits(c, fw, rt, dirs)
+    t_all, u_all = ray_hits(c, dirs, cam._all)
+    nw, npt = cam._n_w, cam._n_p
+    for lo, hi in ((0, nw), (nw, nw + npt), (nw + npt, len(cam._all))):
+        t1, i1, u1 = near(lo, hi)
+        t2, i2, u2 = nearest(t_all, u_all, lo, hi)
+        np.testing.assert_array_equal(t1, t2)
+        np.testing.assert_array_equal(i1, i2)
+        np.testing.assert_array_equal(u1, u2)
+
+
+def _reference_paint(cam, img, cols, k, z, u, gain) -> None:
+    """The per-pixel formulation of Camera._draw_textured (every covered pixel listed)."""
+    p = cam.params
+    fpx, cy, eye = cam._f, p.height_px / 2, p.eye_height_m
+    top = (cy - fpx * (cam._top[k] - eye) / z).astype(np.float32)
+    bot = (cy - fpx * (cam._bottom[k] - eye) / z).astype(np.float32)
+    Y = cam._y
+    rows, ci = np.nonzero((Y >= top[None, :]) & (Y < bot[None, :]))
+    span = np.maximum(bot - top, 1e-6)
+    S = p.texture_px
+    lev = np.clip(np.floor(np.log2(np.maximum(S / span, 1.0))), 0, cam._levels - 1).astype(int)
+    side = S >> lev
+    kc, lc, sc = k[ci], lev[ci], side[ci]
+    v = (Y[rows, 0] - top[ci]) / span[ci]
+    vi = np.minimum((v * sc).astype(np.int64), sc - 1)
+    ui = np.minimum((u[ci] * sc).astype(np.int64), sc - 1)
+    idx = cam._lvl_off[lc] + (kc * sc + vi) * sc + ui
+    light = (cam._light * np.float32(gain))[kc] * cam._fall(z[ci]).astype(np.float32) * (
+        1.08 - 0.16 * v.astype(np.float32)
+    )
+    img[rows, cols[ci]] = cam._tex[idx] * light
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    st.integers(0, 319), st.integers(1, 320), st.floats(0.6, 12.0), st.floats(0.6, 12.0),
+    st.booleans(), st.floats(0.7, 1.3),
+)  # fmt: skip
+def test_painting_band_drawing_equals_per_pixel_drawing(museum, c0, n, z0, z1, gaps, gain) -> None:
+    from berenson.world.camera import get_camera
+
+    cam = get_camera(museum, CLEAN)
+    cols = np.arange(c0, min(c0 + n, 320))
+    if gaps:
+        cols = cols[::3]
+    z = np.linspace(z0, z1, len(cols))
+    k = np.arange(len(cols)) % max(cam._n_p, 1)
+    u = np.linspace(0.0, 0.999, len(cols))
+    a = np.full((240, 320), 7.0, dtype=np.float32)
+    b = a.copy()
+    cam._draw_textured(a, None, None, None, cols, k, z, u, gain)
+    _reference_paint(cam, b, cols, k, z, u, gain)
+    np.testing.assert_array_equal(a, b)

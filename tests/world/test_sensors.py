@@ -93,3 +93,34 @@ def test_people_are_seen_and_noise_is_seeded() -> None:
 def test_sensor_params_are_validated(kwargs: dict) -> None:
     with pytest.raises(ValueError, match="SensorParams"):
         SensorParams(**kwargs)
+
+
+def test_segments_out_of_reach_change_no_reading() -> None:
+    """The scan skips segments farther than any sensor reaches: same readings as casting on
+    every segment (the museum's walls, many of them far away)."""
+    from berenson.world.geometry import ray_circles, ray_segments
+    from berenson.world.museum import default_museum
+
+    segs = default_museum().solid_segments()
+    sen = RangeSensors(CLEAN)
+    people = np.array([[10.0, 5.0, 0.25], [12.0, 6.0, 0.25]])
+    rng = np.random.default_rng(0)
+    p = CLEAN
+    for _ in range(200):
+        pose = Pose(float(rng.uniform(0.4, 39.6)), float(rng.uniform(0.4, 19.6)), float(rng.uniform(-3, 3)))
+        scan = sen.scan(pose, segs, people)
+        # the same rays, every segment
+        th, c = pose.theta_rad, np.array([pose.x_m, pose.y_m])
+        mount = sen._mount + th
+        origins = np.empty((len(sen._beam), 2))
+        origins[: len(mount)] = c + p.body_radius_m * np.stack([np.cos(mount), np.sin(mount)], axis=1)
+        origins[len(mount) :] = c + p.laser_forward_m * np.array([math.cos(th), math.sin(th)])
+        beam = sen._beam + th
+        dirs = np.stack([np.cos(beam), np.sin(beam)], axis=1)
+        t, _, _ = ray_segments(origins, dirs, segs, t_min=0.0)
+        t = np.minimum(t, ray_circles(origins, dirs, people[:, :2], people[:, 2])[0])
+        n_ir, n_us = sen._n_ir, sen._n_us
+        np.testing.assert_array_equal(scan.infrared_m, np.minimum(t[:n_ir], p.infrared_max_m))
+        us = t[n_ir : n_ir + n_us].reshape(len(sen._us), -1).min(axis=1)
+        np.testing.assert_array_equal(scan.ultrasonic_m, np.minimum(us, p.ultrasonic_max_m))
+        np.testing.assert_array_equal(scan.laser_m, np.minimum(t[n_ir + n_us :], p.laser_max_m))
