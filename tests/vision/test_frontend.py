@@ -195,3 +195,35 @@ def test_gradient_does_not_depend_on_memory_alignment():
     gx = cv2.Sobel(frame, cv2.CV_32F, 1, 0, ksize=3)
     gy = cv2.Sobel(frame, cv2.CV_32F, 0, 1, ksize=3)
     np.testing.assert_allclose(grads[0], np.hypot(gx, gy), rtol=1e-6)
+
+
+def _reference_focus_points(sal: np.ndarray, n: int, r: float) -> tuple[np.ndarray, np.ndarray]:
+    """Plain greedy local competition over every 3x3 local maximum (raster order on ties)."""
+    dil = cv2.dilate(sal, np.ones((3, 3), np.uint8))
+    ys, xs = np.nonzero((sal >= dil) & (sal > 0))
+    vals = sal[ys, xs]
+    order = np.argsort(-vals, kind="stable")
+    xs, ys, vals = xs[order], ys[order], vals[order]
+    alive = np.ones(len(xs), bool)
+    chosen: list[int] = []
+    while len(chosen) < n and alive.any():
+        i = int(np.argmax(alive))  # strongest candidate not yet suppressed
+        chosen.append(i)
+        alive &= (xs - xs[i]) ** 2 + (ys - ys[i]) ** 2 > r * r
+    idx = np.array(chosen, dtype=int)
+    return np.stack([xs[idx], ys[idx]], axis=1).astype(float), vals[idx]
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.integers(0, 10_000), st.integers(1, 60), st.sampled_from([1.0, 3.0, 8.0]), st.booleans())
+def test_focus_points_equal_the_plain_greedy(seed: int, n: int, blob_sd: float, quantised: bool):
+    """The prefix-and-bitmask selection gives exactly the plain greedy result, ties included."""
+    rng = np.random.default_rng(seed)
+    sal = cv2.GaussianBlur(rng.random((90, 120), dtype=np.float32), (0, 0), blob_sd)
+    if quantised:  # many equal values: ties decided by raster order
+        sal = np.round(sal * 20).astype(np.float32) / 20
+    fe = FrontEnd(FrontEndParams(inhibition_radius_px=12.0))
+    pts, vals = fe.focus_points(sal, n)
+    ref_pts, ref_vals = _reference_focus_points(sal, n, 12.0)
+    np.testing.assert_array_equal(pts, ref_pts)
+    np.testing.assert_array_equal(vals, ref_vals)
