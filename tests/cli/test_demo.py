@@ -66,3 +66,13 @@ def test_demo_bad_repeat(tmp_path, capsys) -> None:
     assert main(["demo", "--repeat", "0", "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert "--repeat" in err and err.count("\n") == 1
+
+
+def test_demo_without_a_behaviour(tmp_path, capsys) -> None:
+    out = tmp_path / "abl"
+    rc = main(["demo", "--minutes", "0.1", "--vision-hz", "5", "--quiet", "--without", "appreciation",
+               "--without", "route", "--out", str(out)])  # fmt: skip
+    assert rc == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert s["behaviours_off"] == ["appreciation", "route"]
+    assert "behaviours_off" in (out / "index.html").read_text()

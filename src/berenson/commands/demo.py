@@ -34,6 +34,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--head-port", metavar="PORT", default=None, help="SSC-32 serial port for the real head"
     )
     p.add_argument(
+        "--without", action="append", choices=("appreciation", "route", "exploration"), default=[],
+        metavar="BEHAVIOUR",
+        help="switch a behaviour off, for ablations (repeatable): appreciation, route, exploration",
+    )  # fmt: skip
+    p.add_argument(
         "--repeat", type=int, default=1, metavar="N",
         help="visit N times with seeds SEED..SEED+N-1 (reports in DIR/seed_K, pooled in DIR/seeds.html)",
     )  # fmt: skip
@@ -57,8 +62,9 @@ def run(args: argparse.Namespace) -> int:
         museum = load_museum(args.museum)
     console = Console(stderr=True)
     params = VisitParams(
-        visit_s=args.minutes * 60.0, vision_hz=args.vision_hz, habituation=args.habituation
-    )
+        visit_s=args.minutes * 60.0, vision_hz=args.vision_hz, habituation=args.habituation,
+        motor=_motor_params(args.without),
+    )  # fmt: skip
 
     def warn(msg: str) -> None:
         console.print(f"[yellow]berenson: warning: {msg}[/yellow]")
@@ -93,6 +99,22 @@ def run(args: argparse.Namespace) -> int:
               f"{agg['collisions']} collisions")  # fmt: skip
         print(f"  report: {files['html']}  summary: {files['json']}")
     return 0
+
+
+def _motor_params(without: list[str]):
+    """Motor parameters with the named behaviours switched off (``--without``)."""
+    from dataclasses import replace
+
+    from berenson.motor.controller import MotorParams
+
+    mp = MotorParams()
+    if "appreciation" in without:
+        mp = replace(mp, behaviours=replace(mp.behaviours, appreciation_gain=0.0))
+    if "route" in without:
+        mp = replace(mp, use_route=False)
+    if "exploration" in without:
+        mp = replace(mp, use_exploration=False)
+    return mp
 
 
 @contextlib.contextmanager

@@ -380,6 +380,7 @@ def run_visit(
         "vision_frames": n_vision,
         "habituation": params.habituation,
         "habituation_stops": ctrl.stops,
+        "behaviours_off": _behaviours_off(params.motor),
         "taught_views": n_views,
         "taught": judgements,
         "learned": learned,
@@ -416,6 +417,17 @@ def _snapshot(t: float, img: np.ndarray, ans: Any, head: Head, robot: Any) -> di
         "face_us": dict(head.dof_positions()),
         "pose": robot.pose,
     }
+
+
+def _behaviours_off(motor: MotorParams) -> list[str]:
+    off = []
+    if motor.behaviours.appreciation_gain == 0:
+        off.append("appreciation")
+    if not motor.use_route:
+        off.append("route")
+    if not motor.use_exploration:
+        off.append("exploration")
+    return off
 
 
 # ------------------------------------------------------------------------------ many seeds

@@ -173,7 +173,7 @@ def _fmt(v: Any) -> str:
 def _html(result: VisitResult, snaps: list[tuple[str, dict[str, Any]]]) -> str:
     s = result.summary
     keys = ["approach_ratio", "time_near_liked_s", "time_near_disliked_s", "expression_agreement", "agreement_frames", "approach_ratio_learned", "expression_agreement_learned",
-            "collisions", "distance_m", "visit_s", "habituation", "habituation_stops", "learned_agrees_with_taught",
+            "collisions", "distance_m", "visit_s", "habituation", "habituation_stops", "behaviours_off", "learned_agrees_with_taught",
             "head", "realtime_factor"]  # fmt: skip
     rows = "".join(f"<tr><th>{k}</th><td>{_fmt(s.get(k))}</td></tr>" for k in keys)
     near = "".join(
