@@ -78,6 +78,8 @@ def test_p1_relearning_its_t1_images_keeps_its_answers(builtin):
     out = pop.analyse(pop.run_population(builtin, params, rng=3))
     assert out["p1_same_answer_fraction"] == 1.0
     assert out["p1_robots_unchanged"] == params.n_robots // 2
+    # so P1 after T2 summarises exactly as the same robots did after T1
+    assert out["before_t2"]["P1"] == out["populations"]["P1"]
 
 
 def test_brain_population_on_dask(builtin, dask_cluster):

@@ -209,14 +209,16 @@ def _print(s: dict, result) -> None:
         f"{s['n_robots']} robots, {s['n_test_images']} test images, cap {s['cap']} "
         f"({result.resumed} resumed, {result.retried} retried, {result.seconds:.1f} s)"
     )
-    print(f"{'':24}{'P':>8}{'P1':>8}{'P2':>8}")
+    before = s["before_t2"]
+    print(f"{'':24}{'P':>8}{'P1':>8}{'P2':>8}   same robots after T1: {'P1':>6}{'P2':>8}")
     for key, name in (
         ("mean_iterations", "mean of iterations"),
         ("deviation", "deviation"),
         ("mean_min_iterations", "mean of min"),
         ("successes", "successes"),
     ):
-        print(f"{name:24}" + "".join(f"{pops[p][key]:8.1f}" for p in ("P", "P1", "P2")))
+        print(f"{name:24}" + "".join(f"{pops[p][key]:8.1f}" for p in ("P", "P1", "P2"))
+              + " " * 24 + "".join(f"{before[p][key]:8.1f}" for p in ("P1", "P2")))  # fmt: skip
     m = s["mad_comparison"]
     print(
         f"MAD P2 > P1 on {m['p2_more']}, P1 > P2 on {m['p1_more']}, identical {m['identical']} "

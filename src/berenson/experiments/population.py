@@ -915,6 +915,14 @@ def analyse(result: PopulationResult) -> dict[str, Any]:
     pops = {k: summarise(v, cap).as_dict() for k, v in mats.items()}
     cmp_ = compare_mad(mats["P1"], mats["P2"], cap)
     rows = result.robots
+    # The same robots before their second learning: P1's and P2's own share of P, so T2's
+    # effect reads without the difference between 16 and 8 robots (min, deviation).
+    before = {
+        role: summarise(
+            np.array([r["iterations_t1"] for r in rows if r["role"] == role], dtype=int), cap
+        ).as_dict()
+        for role in ("P1", "P2")
+    }
     p1 = [r for r in rows if r["role"] == "P1"]
     unchanged = [r["iterations_t1"] == r["iterations_t2"] for r in p1]
     same_answers = float(
@@ -938,6 +946,7 @@ def analyse(result: PopulationResult) -> dict[str, Any]:
         "n_test_images": len(result.study.data.tests),
         "cap": cap,
         "populations": pops,
+        "before_t2": before,
         "fisher_p": cmp_.fisher_p,
         "mad_comparison": cmp_.as_dict(),
         "p1_robots_unchanged": int(sum(unchanged)),

@@ -91,14 +91,19 @@ def _csv(header: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
 
 def summary_rows(out: dict[str, Any]) -> tuple[list[str], list[list[Any]]]:
     """Tables 2-4 with the seed's Table 3/4 beside ours."""
-    header = ["measure", *[f"{p} (ours)" for p in POPS], *[f"{p} (seed, 106 img)" for p in POPS]]
+    before = out.get("before_t2", {})
+    same = [p for p in ("P1", "P2") if p in before]  # the same robots after T1 only
+    header = ["measure", *[f"{p} (ours)" for p in POPS], *[f"{p} robots after T1 (ours)" for p in same],
+              *[f"{p} (seed, 106 img)" for p in POPS]]  # fmt: skip
     rows = []
     eps = out["params"]
-    rows.append(["eps1", eps["eps1_t1"], eps["eps1_t2"], eps["eps1_t2"], 0.3, 0.6, 0.6])
+    rows.append(["eps1", eps["eps1_t1"], eps["eps1_t2"], eps["eps1_t2"],
+                 *[eps["eps1_t1"]] * len(same), 0.3, 0.6, 0.6])  # fmt: skip
     for key, name in ROWS:
         ours = [out["populations"][p][key] for p in POPS]
+        ours_before = [before[p].get(key) for p in same]
         seed = [SEED_TABLE3[p].get(key, 106 - SEED_TABLE3[p]["successes"]) for p in POPS]
-        rows.append([name, *ours, *seed])
+        rows.append([name, *ours, *ours_before, *seed])
     return header, rows
 
 
