@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import cv2
@@ -126,3 +127,34 @@ def test_read_image_etc_hostname():
         pytest.skip("/etc/hostname missing or empty here")
     with pytest.raises(BerensonError, match="not an image"):
         read_image(host)
+
+
+@pytest.mark.parametrize(
+    "content, message",
+    [(b"", "empty CSV file (expected a header a,b)"), (b"a\n1\n", "missing column(s) b"),
+     (b"a,b,a\n1,2,3\n", "duplicate column"), (b"a,b\n1,2,3\n", "line 2: more fields"),
+     (b"a,b\n1\n", "line 2: fewer fields"), (b"a,b\n,\n", "no rows"),
+     (b"a,b\n\xff\xfe,1\n", "bad encoding")],
+)  # fmt: skip
+def test_read_csv_rows_errors_name_the_file(tmp_path, content: bytes, message: str) -> None:
+    from berenson.io import read_csv_rows
+
+    p = tmp_path / "t.csv"
+    p.write_bytes(content)
+    with pytest.raises(BerensonError, match=re.escape(message)) as e:
+        read_csv_rows(p, ("a", "b"))
+    assert "t.csv" in str(e.value) and "\n" not in str(e.value)
+
+
+def test_read_csv_rows_lines_values_and_options(tmp_path) -> None:
+    from berenson.io import read_csv_rows
+
+    p = tmp_path / "t.csv"
+    p.write_text(" A , B ,c\n 1 , x ,\n\n,,\n2,y,z\n", encoding="utf-8")
+    header, rows = read_csv_rows(p, ("a", "b"), lower=True)
+    assert header == ["a", "b", "c"]
+    assert rows == [(2, {"a": "1", "b": "x", "c": ""}), (5, {"a": "2", "b": "y", "c": "z"})]
+    (tmp_path / "h.csv").write_text("a,b\n", encoding="utf-8")
+    assert read_csv_rows(tmp_path / "h.csv", ("a", "b"), allow_no_rows=True) == (["a", "b"], [])
+    with pytest.raises(BerensonError, match="folder"):
+        read_csv_rows(tmp_path, ("a",))

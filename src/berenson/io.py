@@ -1,12 +1,13 @@
-"""Safe file input and output: atomic writes and image reading with one-line errors."""
+"""Safe file input and output: atomic writes, image and CSV reading with one-line errors."""
 
 from __future__ import annotations
 
 import contextlib
+import csv
 import json
 import os
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import IO, Any
 
@@ -77,6 +78,73 @@ def _json_default(obj: Any) -> Any:
     if isinstance(obj, Path):
         return str(obj)
     raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
+
+
+def read_csv_rows(
+    path: str | os.PathLike[str],
+    required: Sequence[str],
+    *,
+    expected: str | None = None,
+    lower: bool = False,
+    allow_no_rows: bool = False,
+) -> tuple[list[str], list[tuple[int, dict[str, str]]]]:
+    """The header and the rows of a UTF-8 CSV that must hold the ``required`` columns.
+
+    Rows come as ``(line, {column: stripped value})``; blank rows are skipped; with ``lower``
+    the column names are lower-cased. ``expected`` describes the header in messages (default:
+    the required columns).
+
+    Raises
+    ------
+    BerensonError
+        Naming the file (and the line): missing, a folder, not UTF-8 text, unreadable, empty,
+        malformed, a missing or duplicate column, a row with more fields than the header or
+        without a required one, and no rows at all (unless ``allow_no_rows``).
+    """
+    p = Path(path)
+    if not p.exists():
+        raise BerensonError("no such file", path=p)
+    if p.is_dir():
+        raise BerensonError("is a folder, not a CSV file", path=p)
+    try:
+        text = p.read_text(encoding="utf-8-sig")
+    except UnicodeDecodeError:
+        raise BerensonError("not a text CSV file (bad encoding)", path=p) from None
+    except OSError as exc:
+        raise BerensonError(f"cannot read ({exc.strerror})", path=p) from None
+    shape = expected or ",".join(required)
+    if not text.strip():
+        raise BerensonError(f"empty CSV file (expected a header {shape})", path=p)
+    try:
+        reader = csv.DictReader(text.splitlines())
+        header = [h.strip().lower() if lower else h.strip() for h in (reader.fieldnames or [])]
+    except csv.Error as exc:
+        raise BerensonError(f"malformed CSV ({exc})", path=p) from None
+    missing = [c for c in required if c not in header]
+    if missing:
+        raise BerensonError(
+            f"malformed CSV header: missing column(s) {', '.join(missing)} (expected {shape})",
+            path=p,
+        )
+    if len(set(header)) != len(header):
+        raise BerensonError("malformed CSV header: duplicate column names", path=p)
+    reader.fieldnames = header
+    rows: list[tuple[int, dict[str, str]]] = []
+    try:
+        for rec in reader:
+            i = reader.line_num  # the file's line (blank lines are not rows but are lines)
+            if None in rec:
+                raise BerensonError(f"line {i}: more fields than header columns", path=p)
+            if all(not (v or "").strip() for v in rec.values()):
+                continue
+            if any(rec[c] is None for c in required):
+                raise BerensonError(f"line {i}: fewer fields than header columns", path=p)
+            rows.append((i, {k: (v or "").strip() for k, v in rec.items()}))
+    except csv.Error as exc:
+        raise BerensonError(f"malformed CSV ({exc})", path=p) from None
+    if not rows and not allow_no_rows:
+        raise BerensonError("CSV has a header but no rows", path=p)
+    return header, rows
 
 
 def read_image(path: str | os.PathLike[str], *, gray: bool = True) -> np.ndarray:

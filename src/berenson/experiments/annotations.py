@@ -7,7 +7,6 @@ centre: the teacher centred the object). Extra columns are kept in ``Row.extra``
 
 from __future__ import annotations
 
-import csv
 import math
 from collections.abc import Iterator
 from dataclasses import dataclass, field
@@ -16,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from berenson.errors import BerensonError
-from berenson.io import read_image
+from berenson.io import read_csv_rows, read_image
 
 REQUIRED = ("image", "label", "x", "y")
 
@@ -49,62 +48,25 @@ def read_annotations(csv_path: str | Path, *, require_centre: bool = False) -> l
         Test sets need ``x`` and ``y`` on every row; learning sets may leave them empty.
     """
     p = Path(csv_path)
-    if not p.exists():
-        raise BerensonError("no such file", path=p)
-    if p.is_dir():
-        raise BerensonError("is a folder, not a CSV file", path=p)
-    try:
-        text = p.read_text(encoding="utf-8-sig")
-    except UnicodeDecodeError:
-        raise BerensonError("not a text CSV file (bad encoding)", path=p) from None
-    except OSError as exc:
-        raise BerensonError(f"cannot read ({exc.strerror})", path=p) from None
-    if not text.strip():
-        raise BerensonError("empty CSV file (expected a header image,label,x,y)", path=p)
-    try:
-        reader = csv.DictReader(text.splitlines())
-        header = [h.strip() for h in (reader.fieldnames or [])]
-    except csv.Error as exc:
-        raise BerensonError(f"malformed CSV ({exc})", path=p) from None
-    missing = [c for c in REQUIRED if c not in header]
-    if missing:
-        raise BerensonError(
-            f"malformed CSV header: missing column(s) {', '.join(missing)} "
-            f"(expected image,label,x,y[,object])",
-            path=p,
-        )
-    if len(set(header)) != len(header):
-        raise BerensonError("malformed CSV header: duplicate column names", path=p)
-    reader.fieldnames = header
+    _, records = read_csv_rows(p, REQUIRED, expected="image,label,x,y[,object]")
     rows: list[Row] = []
     base = p.parent
-    try:
-        for i, rec in enumerate(reader, start=2):
-            if None in rec:
-                raise BerensonError(f"line {i}: more fields than header columns", path=p)
-            if all(not (v or "").strip() for v in rec.values()):
-                continue
-            if any(rec[c] is None for c in REQUIRED):
-                raise BerensonError(f"line {i}: fewer fields than header columns", path=p)
-            img = rec["image"].strip()
-            if not img:
-                raise BerensonError(f"line {i}: empty image path", path=p)
-            label = rec["label"].strip()
-            if not label:
-                raise BerensonError(f"line {i}: empty label", path=p)
-            x = _coord(rec["x"], "x", i, p)
-            y = _coord(rec["y"], "y", i, p)
-            if (x is None) != (y is None):
-                raise BerensonError(f"line {i}: give both x and y, or neither", path=p)
-            if require_centre and x is None:
-                raise BerensonError(f"line {i}: x and y are required in a test set", path=p)
-            obj = (rec.get("object") or "").strip() or label
-            extra = {k: (v or "").strip() for k, v in rec.items() if k not in (*REQUIRED, "object")}
-            rows.append(Row(base / img, label, x, y, obj, i, extra))
-    except csv.Error as exc:
-        raise BerensonError(f"malformed CSV ({exc})", path=p) from None
-    if not rows:
-        raise BerensonError("CSV has a header but no rows", path=p)
+    for i, rec in records:
+        img = rec["image"]
+        if not img:
+            raise BerensonError(f"line {i}: empty image path", path=p)
+        label = rec["label"]
+        if not label:
+            raise BerensonError(f"line {i}: empty label", path=p)
+        x = _coord(rec["x"], "x", i, p)
+        y = _coord(rec["y"], "y", i, p)
+        if (x is None) != (y is None):
+            raise BerensonError(f"line {i}: give both x and y, or neither", path=p)
+        if require_centre and x is None:
+            raise BerensonError(f"line {i}: x and y are required in a test set", path=p)
+        obj = rec.get("object", "") or label
+        extra = {k: v for k, v in rec.items() if k not in (*REQUIRED, "object")}
+        rows.append(Row(base / img, label, x, y, obj, i, extra))
     return rows
 
 

@@ -26,7 +26,7 @@ import numpy as np
 
 from berenson._rng import RngLike, as_generator
 from berenson.errors import BerensonError
-from berenson.io import read_image, write_text
+from berenson.io import read_csv_rows, read_image, write_text
 
 VALUES = ("positive", "negative", "neutral", "surprise")
 DATA_DIR = Path(__file__).resolve().parents[1] / "data"
@@ -205,34 +205,6 @@ def sample_centre(sample: Sample, shape: tuple[int, ...]) -> tuple[float, float]
 # --------------------------------------------------------------------------- reading CSVs
 
 
-def _rows(
-    path: Path, required: Sequence[str]
-) -> tuple[list[str], list[tuple[int, dict[str, str]]]]:
-    if not path.exists():
-        raise BerensonError("no such file", path=path)
-    try:
-        text = path.read_text(encoding="utf-8-sig")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise BerensonError(f"cannot read as UTF-8 CSV ({exc})", path=path) from None
-    reader = csv.DictReader(text.splitlines())
-    header = [h.strip() for h in (reader.fieldnames or [])]
-    missing = [c for c in required if c not in header]
-    if missing:
-        raise BerensonError(
-            f"missing column(s) {', '.join(missing)} (header must have {','.join(required)})",
-            path=path,
-        )
-    rows = []
-    for i, row in enumerate(reader, start=2):
-        clean = {(k or "").strip(): (v or "").strip() for k, v in row.items() if k is not None}
-        if not any(clean.values()):
-            continue
-        rows.append((i, clean))
-    if not rows:
-        raise BerensonError("no rows", path=path)
-    return header, rows
-
-
 def _float(value: str, *, path: Path, line: int, col: str) -> float | None:
     if value == "":
         return None
@@ -265,7 +237,7 @@ def read_database(
         without a gap (a day with no images is an error).
     """
     p = Path(path)
-    header, rows = _rows(p, ("image", "label", "x", "y"))
+    header, rows = read_csv_rows(p, ("image", "label", "x", "y"))
     if need_days and "day" not in header:
         raise BerensonError("a museum database needs a 'day' column", path=p)
     seen: dict[str, int] = {}
@@ -330,7 +302,7 @@ def check_days(db: Database) -> None:
 def read_goals(path: str | os.PathLike[str], *, labels: Sequence[str] = VALUES) -> tuple[Goal, ...]:
     """Read test images with goals (``image,gx,gy[,tolerance][,goal]``); clear errors."""
     p = Path(path)
-    header, rows = _rows(p, ("image", "gx", "gy"))
+    header, rows = read_csv_rows(p, ("image", "gx", "gy"))
     seen: dict[str, int] = {}
     goals = []
     for line, row in rows:

@@ -8,7 +8,6 @@ two-tailed unpaired Student t-test (Q1 from Table III: p = 0.3301, as published)
 
 from __future__ import annotations
 
-import csv
 import math
 import os
 from collections.abc import Sequence
@@ -19,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from berenson.errors import BerensonError
+from berenson.io import read_csv_rows
 
 SCALE = ("never", "rarely", "sometimes", "often", "always")
 TESTS = ("student", "welch", "mannwhitney")
@@ -73,25 +73,10 @@ def parse_answer(text: str) -> int | None:
 def read_answers(path: str | os.PathLike[str], *, groups: Sequence[str] | None = None) -> Answers:
     """Read ``group,question,answer`` rows; exactly two groups (or the two named)."""
     p = Path(path)
-    if not p.exists():
-        raise BerensonError("no such file", path=p)
-    try:
-        text = p.read_text(encoding="utf-8-sig")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise BerensonError(f"cannot read as UTF-8 CSV ({exc})", path=p) from None
-    reader = csv.DictReader(text.splitlines())
-    header = [h.strip().lower() for h in (reader.fieldnames or [])]
-    missing = [c for c in ("group", "question", "answer") if c not in header]
-    if missing:
-        raise BerensonError(
-            f"missing column(s) {', '.join(missing)} (header must be group,question,answer)", path=p
-        )
+    _, rows = read_csv_rows(p, ("group", "question", "answer"), lower=True, allow_no_rows=True)
     raw: dict[str, dict[str, list[int]]] = {}
     order: list[str] = []
-    for line, row in enumerate(reader, start=2):
-        r = {(k or "").strip().lower(): (v or "").strip() for k, v in row.items() if k is not None}
-        if not any(r.values()):
-            continue
+    for line, r in rows:
         g, q = r["group"], r["question"]
         if not g or not q:
             raise BerensonError(f"line {line}: empty group or question", path=p)
