@@ -147,16 +147,8 @@ def run(args: argparse.Namespace) -> int:
         raise BerensonError("--out must be a folder", path=out)
     runs: list[tuple[str, object, pop.PopulationParams, Path | None]] = [("", None, params, out)]
     if args.sweep:
-        import dataclasses
-
         name, values = pop.parse_sweep(args.sweep)
-        runs = []
-        for v in values:
-            try:
-                pv = dataclasses.replace(params, **{name: v})
-            except ValueError as exc:
-                raise BerensonError(f"--sweep {name}={v}: {exc}") from None
-            runs.append((name, v, pv, out / f"{name}={v}" if out is not None else None))
+        runs = [(name, v, pv, folder) for v, pv, folder in pop.sweep_plan(params, name, values, out)]
     summaries = []
     for name, value, pv, folder in runs:
         if folder is not None and args.fresh:

@@ -1014,15 +1014,27 @@ def sweep(
 ) -> list[dict[str, Any]]:
     """Run the study once per value of one protocol field; each run resumable in its own
     ``out_dir/NAME=VALUE`` folder. Returns one analysed result per value."""
+    results = []
+    for v, params, sub in sweep_plan(base, name, values, out_dir):
+        res = run_population(data, params, out_dir=sub, **run_kw)
+        results.append({"value": v, **analyse(res)})
+    return results
+
+
+def sweep_plan(
+    base: PopulationParams,
+    name: str,
+    values: Sequence[Any],
+    out_dir: str | os.PathLike[str] | None = None,
+) -> list[tuple[Any, PopulationParams, Path | None]]:
+    """``(value, protocol, folder)`` for each value of a sweep; every value is checked first."""
     import dataclasses
 
-    results = []
+    plan = []
     for v in values:
         try:
             params = dataclasses.replace(base, **{name: v})
         except ValueError as exc:
             raise BerensonError(f"--sweep {name}={v}: {exc}") from None
-        sub = Path(out_dir) / f"{name}={v}" if out_dir is not None else None
-        res = run_population(data, params, out_dir=sub, **run_kw)
-        results.append({"value": v, **analyse(res)})
-    return results
+        plan.append((v, params, Path(out_dir) / f"{name}={v}" if out_dir is not None else None))
+    return plan
