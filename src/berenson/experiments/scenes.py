@@ -1024,6 +1024,15 @@ class _WallBuilder:
                 for sy in (-1, 1)
             ]
         )
+
+        def painting_at(
+            centre: tuple[float, float], d: float, yaw: float, pts: np.ndarray
+        ) -> np.ndarray:
+            """Where the wall points ``pts`` land in the view of the target at ``centre``."""
+            hom = wall_homography(target_px=target, distance_m=d, yaw_deg=yaw, centre_px=centre,
+                                  px_per_m=ppm, focal_px=p.focal_px, size_px=(w, h))  # fmt: skip
+            return _project(hom, pts)
+
         if learning:
             d = float(rng.uniform(*p.learn_distance_m))
             yaw = float(rng.uniform(-p.learn_yaw_deg, p.learn_yaw_deg))
@@ -1034,16 +1043,7 @@ class _WallBuilder:
             yaw = float(rng.uniform(-p.test_yaw_deg, p.test_yaw_deg))
             centre = (w / 2, h / 2)
             for _try in range(20):
-                hom = wall_homography(
-                    target_px=target,
-                    distance_m=d,
-                    yaw_deg=yaw,
-                    centre_px=centre,
-                    px_per_m=ppm,
-                    focal_px=p.focal_px,
-                    size_px=(w, h),
-                )
-                pc = _project(hom, corners)
+                pc = painting_at(centre, d, yaw, corners)
                 half_w = (pc[:, 0].max() - pc[:, 0].min()) / 2
                 half_h = (pc[:, 1].max() - pc[:, 1].min()) / 2
                 lo_y, hi_y = (
@@ -1054,16 +1054,7 @@ class _WallBuilder:
                     float(rng.uniform(half_w, w - 1 - half_w)) if w - 1 > 2 * half_w else w / 2,
                     float(rng.uniform(lo_y, hi_y)) if hi_y > lo_y else h / 2,
                 )
-                hom = wall_homography(
-                    target_px=target,
-                    distance_m=d,
-                    yaw_deg=yaw,
-                    centre_px=cand,
-                    px_per_m=ppm,
-                    focal_px=p.focal_px,
-                    size_px=(w, h),
-                )
-                pc = _project(hom, corners)
+                pc = painting_at(cand, d, yaw, corners)
                 if (
                     pc[:, 0].min() >= 0
                     and pc[:, 0].max() <= w - 1
@@ -1084,16 +1075,7 @@ class _WallBuilder:
             size_px=(w, h),
         )
         if not learning:
-            hom = wall_homography(
-                target_px=target,
-                distance_m=d,
-                yaw_deg=yaw,
-                centre_px=centre,
-                px_per_m=ppm,
-                focal_px=p.focal_px,
-                size_px=(w, h),
-            )
-            quad = _project(hom, corners[[0, 1, 3, 2]])
+            quad = painting_at(centre, d, yaw, corners[[0, 1, 3, 2]])
             if rng.random() < p.glare_prob:
                 view = _glare(view, quad, rng, p)
             if rng.random() < p.occluder_prob:
