@@ -335,17 +335,22 @@ def run_visit(
             facing = _facing_near(museum, robot.pose, params.near_m)
             for aid in facing:
                 near_s[aid] += dt_s
-            # Ground truth is costly: ask only when something may fill the view.
-            if _facing_near(museum, robot.pose, 4.0):
-                truth = truth_now[1] if truth_now[0] == t else robot.ground_truth()
-                if (
-                    truth
-                    and truth[0].fraction_of_view >= params.fill_fraction
-                    and truth[0].artwork_id in judgements
-                ):
-                    fill_frames += 1
-                    agree += head.value == judgements[truth[0].artwork_id]
-                    agree_learned += head.value == learned.get(truth[0].artwork_id)
+            # Ground truth is costly: ask only when something may fill the view (the vision
+            # frame of this instant already asked, and rendered it).
+            if truth_now[0] == t:
+                truth = truth_now[1]
+            elif _facing_near(museum, robot.pose, 4.0):
+                truth = robot.ground_truth()
+            else:
+                truth = []
+            if (
+                truth
+                and truth[0].fraction_of_view >= params.fill_fraction
+                and truth[0].artwork_id in judgements
+            ):
+                fill_frames += 1
+                agree += head.value == judgements[truth[0].artwork_id]
+                agree_learned += head.value == learned.get(truth[0].artwork_id)
             next_s += dt_s
             if progress is not None:
                 progress(t)
