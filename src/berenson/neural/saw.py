@@ -277,25 +277,22 @@ class SAW:
 
     def _moved(self, j: int) -> None:
         """Keep the nearest-neighbour table right after neuron ``j`` changed."""
-        if self._nn_dist is None:
+        if self._nn_dist is None:  # built only once the memory is full (n stays n_max)
             return
         n = self.n_used_
-        if n > len(self._nn_dist):  # a neuron was recruited: extend, it is computed below
-            self._nn_dist = np.resize(self._nn_dist, n)
-            self._nn_idx = np.resize(self._nn_idx, n)
         w8 = self._w8[:n]
         diff = cv2.absdiff(w8, np.broadcast_to(self._w8[j], w8.shape).copy())
         row = cv2.reduce(diff, 1, cv2.REDUCE_SUM, dtype=cv2.CV_32S)[:, 0].astype(np.int64)
         row[j] = np.iinfo(np.int64).max
-        lost = np.flatnonzero(self._nn_idx[:n] == j)  # their nearest moved: search again
-        closer = row < self._nn_dist[:n]
-        self._nn_dist[:n] = np.where(closer, row, self._nn_dist[:n])
-        self._nn_idx[:n] = np.where(closer, j, self._nn_idx[:n])
-        fix = np.union1d(lost[lost != j], [j])
+        lost = np.flatnonzero(self._nn_idx == j)  # their nearest moved: search again
+        closer = row < self._nn_dist
+        self._nn_dist = np.where(closer, row, self._nn_dist)
+        self._nn_idx = np.where(closer, j, self._nn_idx)
+        fix = np.union1d(lost, [j])
         self._nn_dist[fix], self._nn_idx[fix] = self._nearest_other(fix)
 
     def _most_redundant(self) -> int:
-        if self._nn_dist is None or len(self._nn_dist) != self.n_used_:
+        if self._nn_dist is None:
             rows = np.arange(self.n_used_)
             self._nn_dist, self._nn_idx = self._nearest_other(rows)
         return int(np.argmin(self._nn_dist))
