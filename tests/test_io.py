@@ -158,3 +158,34 @@ def test_read_csv_rows_lines_values_and_options(tmp_path) -> None:
     assert read_csv_rows(tmp_path / "h.csv", ("a", "b"), allow_no_rows=True) == (["a", "b"], [])
     with pytest.raises(BerensonError, match="folder"):
         read_csv_rows(tmp_path, ("a",))
+
+
+def _png_with_profile(img: np.ndarray) -> bytes:
+    """A PNG of ``img`` with a (malformed) iCCP chunk after IHDR, as scikit-image's page.png."""
+    import zlib
+
+    ok, buf = cv2.imencode(".png", img)
+    assert ok
+    raw = buf.tobytes()
+    data = b"ICC Profile\x00\x00" + zlib.compress(b"\x00" * 128)
+    chunk = len(data).to_bytes(4, "big") + b"iCCP" + data
+    chunk += zlib.crc32(b"iCCP" + data).to_bytes(4, "big")
+    ihdr_end = 8 + 12 + int.from_bytes(raw[8:12], "big")
+    return raw[:ihdr_end] + chunk + raw[ihdr_end:]
+
+
+def test_read_image_drops_png_colour_profile(tmp_path) -> None:
+    from berenson.io import _without_icc_profile
+
+    img = (np.arange(48 * 64, dtype=np.uint32).reshape(48, 64) % 251).astype(np.uint8)
+    raw = _png_with_profile(img)
+    stripped = _without_icc_profile(raw)
+    assert b"iCCP" in raw and b"iCCP" not in stripped
+    path = tmp_path / "profiled.png"
+    path.write_bytes(raw)
+    assert np.array_equal(read_image(path), img)
+    assert _without_icc_profile(b"\xff\xd8 not a png iCCP") == b"\xff\xd8 not a png iCCP"
+    cut = tmp_path / "cut.png"
+    cut.write_bytes(raw[: len(raw) // 2])  # still refused as truncated
+    with pytest.raises(BerensonError, match="truncated"):
+        read_image(cut)

@@ -168,7 +168,7 @@ def read_image(path: str | os.PathLike[str], *, gray: bool = True) -> np.ndarray
         raise BerensonError(f"cannot read ({exc.strerror})", path=p) from None
     if not raw:
         raise BerensonError("empty file, not an image", path=p)
-    buf = np.frombuffer(raw, dtype=np.uint8)
+    buf = np.frombuffer(_without_icc_profile(raw), dtype=np.uint8)
     flag = cv2.IMREAD_GRAYSCALE if gray else cv2.IMREAD_COLOR
     img = cv2.imdecode(buf, flag)
     if img is None or img.size == 0:
@@ -177,6 +177,29 @@ def read_image(path: str | os.PathLike[str], *, gray: bool = True) -> np.ndarray
     if _looks_truncated(raw):
         raise BerensonError("truncated or corrupt image", path=p)
     return img
+
+
+def _without_icc_profile(raw: bytes) -> bytes:
+    """A PNG without its ``iCCP`` chunk (colour profile), other files as they are.
+
+    libpng prints a warning on standard error for a malformed profile (scikit-image's
+    page.png has one); the profile does not change the decoded pixels, so it is dropped.
+    """
+    if not raw.startswith(b"\x89PNG\r\n\x1a\n") or b"iCCP" not in raw[:65536]:
+        return raw
+    out, pos = [raw[:8]], 8
+    while pos + 8 <= len(raw):
+        n = int.from_bytes(raw[pos : pos + 4], "big")
+        kind = raw[pos + 4 : pos + 8]
+        end = pos + 12 + n
+        if kind == b"IDAT" or end > len(raw):  # the profile comes before the image data
+            out.append(raw[pos:])
+            return b"".join(out)
+        if kind != b"iCCP":
+            out.append(raw[pos:end])
+        pos = end
+    out.append(raw[pos:])
+    return b"".join(out)
 
 
 def _looks_like_image(raw: bytes) -> bool:

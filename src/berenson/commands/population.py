@@ -66,8 +66,6 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def _study(args: argparse.Namespace):
-    from pathlib import Path
-
     from berenson.errors import BerensonError
     from berenson.experiments import datasets as ds
 
@@ -77,18 +75,7 @@ def _study(args: argparse.Namespace):
     if all(user):
         data = ds.load_study(args.lab, args.museum, args.tests, name="user")
     else:
-        if args.data == "dev":
-            import os
-
-            from berenson.paths import dev_data_dir
-
-            dev = Path(args.dev_dir) if args.dev_dir else dev_data_dir()
-            if not dev.is_dir():
-                raise BerensonError(
-                    "dev data folder not found (set --dev-dir or BERENSON_DATA)", path=dev
-                )
-            os.environ["BERENSON_DATA"] = str(dev.parent)  # so dev: references resolve there
-        data = ds.shipped_study(args.data)
+        data = ds.dev_study(args.dev_dir) if args.data == "dev" else ds.shipped_study("builtin")
     if args.goal_seed is not None:
         import dataclasses
 

@@ -6,7 +6,8 @@ import argparse
 
 from berenson.commands._common import add_brain_options
 
-HELP = "reproduce a table or figure of the papers (recognition: Paladyn sec. 5, RO-MAN Fig. 8-9, Table II)"
+HELP = ("reproduce a table or figure of the papers (recognition: Paladyn sec. 5, RO-MAN Fig. 8-9, "
+        "Table II; population: Paladyn Tables 1, 3, 4, Figs. 18-19; survey: RO-MAN Table IV)")
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -15,8 +16,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("entry", choices=sorted(ENTRIES), metavar="NAME",
                    help="; ".join(f"{k}: {v}" for k, v in ENTRIES.items()).replace("%", "%%"))  # fmt: skip
     p.add_argument("--kind", action="append", choices=KINDS,
-                   help="scene kind (repeatable; default: coil and paintings from the shared data)")  # fmt: skip
+                   help="recognition: scene kind (repeatable; default: coil and paintings from the "
+                        "shared data); population: builtin for the built-in study (default: the dev data)")  # fmt: skip
     p.add_argument("--data", metavar="DIR", help="the dev data folder (default $BERENSON_DATA/dev or ../shared/data/dev)")
+    p.add_argument("--workers", type=int, default=1, help="population: local worker processes (default 1)")
     p.add_argument("--out", metavar="DIR", default="out/reproduce", help="scenes, report and figures")
     p.add_argument("--seed", type=int, default=0, help="seed of the scenes and the learning order")
     p.add_argument("--test-per-object", type=int, default=100, help="test images per object (seeds: 100)")
@@ -33,8 +36,18 @@ def run(args: argparse.Namespace) -> int:
 
     from berenson.commands._common import brain_params
     from berenson.errors import BerensonError
-    from berenson.experiments.reproduce import comparison_rows, run_recognition, write_report
+    from berenson.experiments.reproduce import (
+        comparison_rows,
+        family,
+        run_recognition,
+        write_report,
+    )
 
+    kind = family(args.entry)
+    if kind == "population":
+        return _run_population(args)
+    if kind == "survey":
+        return _run_survey(args)
     if args.test_per_object < 1:
         raise BerensonError("--test-per-object must be >= 1")
     kinds = tuple(dict.fromkeys(args.kind or ("coil", "paintings")))
@@ -53,4 +66,61 @@ def run(args: argparse.Namespace) -> int:
         console.print(t)
     write_report(results, out, entry=args.entry, params=params)
     console.print(f"report: {out / (args.entry + '.md')}, {out / (args.entry + '.json')}")
+    return 0
+
+
+def _run_population(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from rich.console import Console
+    from rich.table import Table
+
+    from berenson.errors import BerensonError
+    from berenson.experiments.population_report import format_number
+    from berenson.experiments.reproduce import (
+        population_tables,
+        run_population_entry,
+        write_population_entry,
+    )
+
+    kinds = set(args.kind or ["dev"])
+    if len(kinds) > 1 or not kinds <= {"dev", "builtin"}:
+        raise BerensonError("the population entries take no --kind but builtin (default: the dev data)")
+    if args.workers < 1:
+        raise BerensonError("--workers must be >= 1")
+    out = Path(args.out)
+    summary, folder = run_population_entry(kind=kinds.pop(), out_dir=out,
+                                           data_dir=Path(args.data) if args.data else None,
+                                           seed=args.seed, workers=args.workers,
+                                           progress=not args.quiet)  # fmt: skip
+    console = Console()
+    for title, header, rows in population_tables(args.entry, summary):
+        t = Table(title=f"{args.entry}: {title}")
+        for col in header:
+            t.add_column(_short(col), justify="left" if col in ("measure", "comparison", "robot", "role") else "right")
+        for row in rows:
+            t.add_row(*[c if isinstance(c, str) else format_number(c) for c in row])
+        console.print(t)
+    write_population_entry(args.entry, summary, folder, out)
+    console.print(f"report: {out / (args.entry + '.md')}, {out / (args.entry + '.json')}, "
+                  f"{folder / 'report.html'}")  # fmt: skip
+    return 0
+
+
+def _short(column: str) -> str:
+    """A console-width column name (the CSV and markdown keep the long ones)."""
+    if column.endswith(" (seed, 106 img)"):
+        return "seed " + column.removesuffix(" (seed, 106 img)")
+    return column.removesuffix(" (ours)").replace(" robots after T1", " after T1")
+
+
+def _run_survey(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from berenson.experiments.reproduce import run_survey_entry
+
+    out = Path(args.out)
+    _, md = run_survey_entry(args.entry, out)
+    print(md, end="")
+    print(f"report: {out / (args.entry + '.md')}, {out / (args.entry + '.json')}")
     return 0

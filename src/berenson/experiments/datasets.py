@@ -613,6 +613,21 @@ def load_study(
     )
 
 
+def dev_study(dev_dir: str | os.PathLike[str] | None = None) -> StudyData:
+    """The shipped study on the shared dev data (COIL-100 lab, paintings museum, 106 tests).
+
+    ``dev_dir`` (default :func:`berenson.paths.dev_data_dir`) becomes ``BERENSON_DATA``'s
+    ``dev`` for this process and its workers, since the annotations name ``dev:`` images.
+    """
+    from berenson.paths import ENV_VAR, dev_data_dir
+
+    dev = Path(dev_dir) if dev_dir is not None else dev_data_dir()
+    if not dev.is_dir():
+        raise BerensonError("dev data folder not found (set --dev-dir or BERENSON_DATA)", path=dev)
+    os.environ[ENV_VAR] = str(dev.resolve().parent)
+    return shipped_study("dev")
+
+
 def shipped_study(kind: str) -> StudyData:
     """The study whose annotations ship in ``berenson/data`` (``builtin`` or ``dev``)."""
     files = [DATA_DIR / f"population_{kind}_{k}.csv" for k in ("lab", "museum", "tests")]

@@ -58,7 +58,8 @@ def clean_json(obj: Any) -> Any:
     return obj
 
 
-def _num(v: Any, digits: int = 1) -> str:
+def format_number(v: Any, digits: int = 1) -> str:
+    """A table cell: integers as they are, floats with ``digits`` decimals, None/NaN as -."""
     if v is None:
         return "-"
     if isinstance(v, float) and not math.isfinite(v):
@@ -70,10 +71,11 @@ def _num(v: Any, digits: int = 1) -> str:
     return str(v)
 
 
-def _md(header: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
+def markdown_table(header: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
+    """A markdown table; numbers printed with one decimal (integers as they are)."""
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     lines += [
-        "| " + " | ".join(_num(c) if not isinstance(c, str) else c for c in r) + " |" for r in rows
+        "| " + " | ".join(format_number(c) if not isinstance(c, str) else c for c in r) + " |" for r in rows
     ]
     return "\n".join(lines) + "\n"
 
@@ -153,7 +155,7 @@ def write_report(
         header, rows = fn(out)
         write_text(f / f"{name}.csv", _csv(header, rows))
         written[name] = f / f"{name}.csv"
-        md.append(f"## {title}\n\n{_md(header, rows)}")
+        md.append(f"## {title}\n\n{markdown_table(header, rows)}")
     lab = out["lab_recognition"]
     if lab["before"] is not None:
         md.append(

@@ -1,10 +1,16 @@
-"""Paper reproductions of the recognition evaluation, one named entry per table or figure.
+"""Paper reproductions, one named entry per table or figure, with the seeds' numbers beside ours.
 
-The protocol of the seeds (Paladyn 2018 section 5, RO-MAN 2017 section III-A): 13 objects,
-10 learning images and 100 test images per object, 4 values (chance 25 %), located when the
-label is right and the centre within 30 px. Scenes are built with
-:mod:`berenson.experiments.scenes` from ``../shared/data/dev`` (COIL-100 objects on cluttered
-tables, paintings on museum walls) or from scikit-image's bundled images (``builtin``).
+Three families:
+
+- **recognition** (Paladyn 2018 section 5, RO-MAN 2017 section III-A): 13 objects, 10 learning
+  images and 100 test images per object, 4 values (chance 25 %), located when the label is
+  right and the centre within 30 px. Scenes are built with :mod:`berenson.experiments.scenes`
+  from ``../shared/data/dev`` (COIL-100 objects on cluttered tables, paintings on museum
+  walls) or from scikit-image's bundled images (``builtin``).
+- **population** (Paladyn 2018 section 6): 16 robots learn the lab (COIL-100), half relearn
+  the lab, half learn one museum day each (the paintings), then all scan 106 test images
+  for a goal; on the built-in study (``builtin``) the test has 18 images.
+- **survey** (RO-MAN 2017 Table IV): the two-group statistics of the seed's Table III answers.
 """
 
 from __future__ import annotations
@@ -27,7 +33,32 @@ ENTRIES = {
     "roman2017-fig8": "RO-MAN 2017 Figure 8: histograms of position error, OM vs NM",
     "roman2017-fig9": "RO-MAN 2017 Figure 9: label and located rate per object",
 }
+POPULATION_ENTRIES = {
+    "paladyn2018-population": "Paladyn 2018 sec. 6: the population study (the entries below together)",
+    "paladyn2018-table1": "Paladyn 2018 Table 1: each robot's lab recognition before and after its second learning",
+    "paladyn2018-table3": "Paladyn 2018 Table 3: mean, deviation and mean of minimum of the iterations of matching",
+    "paladyn2018-table4": "Paladyn 2018 Table 4: test images where a robot of each population finds the goal",
+    "paladyn2018-mad": "Paladyn 2018 sec. 6.3.2: per-image MAD of P1 vs P2 and Fisher's exact test",
+    "paladyn2018-fig18": "Paladyn 2018 Figure 18: mean and deviation of the iteration of matching",
+    "paladyn2018-fig19": "Paladyn 2018 Figure 19: mean of the per-image minimum iteration",
+}
+SURVEY_ENTRIES = {
+    "roman2017-table4": "RO-MAN 2017 Table IV: survey statistics of the seed's Table III answers (Q1 p = 0.3301)",
+}
+RECOGNITION_ENTRIES = dict(ENTRIES)
+ENTRIES = {**RECOGNITION_ENTRIES, **POPULATION_ENTRIES, **SURVEY_ENTRIES}
 KINDS = ("coil", "paintings", "builtin")
+
+
+def family(entry: str) -> str:
+    """``"recognition"``, ``"population"`` or ``"survey"``: which protocol an entry runs."""
+    if entry in RECOGNITION_ENTRIES:
+        return "recognition"
+    if entry in POPULATION_ENTRIES:
+        return "population"
+    if entry in SURVEY_ENTRIES:
+        return "survey"
+    raise BerensonError(f"unknown reproduction {entry!r} (one of {', '.join(sorted(ENTRIES))})")
 
 
 @dataclass
@@ -144,3 +175,107 @@ def write_report(results: list[KindResult], out_dir: Path, *, entry: str, params
     write_text(out_dir / f"{entry}.md", "\n".join(md) + "\n")
     write_json(out_dir / f"{entry}.json", doc)
     return doc
+
+
+# --------------------------------------------------------------------------- population
+
+
+def population_data(kind: str, data_dir: Path | None = None):
+    """The study of the population entries: ``"dev"`` (COIL-100 lab, paintings museum, 106
+    test images from the shared dev data) or ``"builtin"`` (scikit-image pictures)."""
+    from berenson.experiments.datasets import dev_study, shipped_study
+
+    if kind == "dev":
+        return dev_study(data_dir)
+    if kind == "builtin":
+        return shipped_study("builtin")
+    raise BerensonError(f"the population entries run on the dev data or --kind builtin, not {kind!r}")
+
+
+def run_population_entry(
+    *,
+    kind: str,
+    out_dir: Path,
+    data_dir: Path | None = None,
+    seed: int = 0,
+    workers: int = 1,
+    progress: bool = True,
+) -> tuple[dict, Path]:
+    """Run (or resume) the seed's population protocol; returns the analysis and its folder
+    (tables, figures, per-robot results and report.html, see ``berenson population``)."""
+    from berenson.experiments import population as pop
+    from berenson.experiments.population_report import write_report as write_population
+
+    data = population_data(kind, data_dir)
+    folder = out_dir / f"population-{kind}-seed{seed}"
+    result = pop.run_population(data, pop.PopulationParams(), rng=seed, out_dir=folder,
+                                workers=workers, progress=progress)  # fmt: skip
+    summary = pop.analyse(result)
+    summary["seed"] = seed
+    write_population(summary, pop.iteration_matrices(result), folder)
+    return summary, folder
+
+
+def population_tables(entry: str, summary: dict) -> list[tuple[str, list[str], list[list]]]:
+    """(title, header, rows) of the tables an entry shows, the seed's columns included."""
+    from berenson.experiments.population_report import mad_rows, summary_rows, table1_rows
+
+    header, rows = summary_rows(summary)
+    cap = summary["cap"]
+    n = summary["n_test_images"]
+    t3 = (f"Table 3: iterations of matching ({n} test images, cap {cap})", header,
+          [r for r in rows if r[0] not in ("Success (images where a robot matches)", "Fails")])
+    t4 = (f"Table 4: test images where a robot matches ({n} test images)", header,
+          [r for r in rows if r[0] in ("eps1", "Success (images where a robot matches)", "Fails")])
+    t1h, t1r = table1_rows(summary)
+    t1 = ("Table 1: recognition before and after the second learning "
+          "(seed: ~94 % lab before, >= 80 % museum learned, ~94 % lab after)", t1h, t1r)
+    mh, mr = mad_rows(summary)
+    mad = ("Section 6.3.2: per-image MAD of P1 vs P2, Fisher's exact test", mh, mr)
+    fig = ("Figures 18-19: the per-population bars (mean, deviation, mean of minimum)", header,
+           [r for r in rows if r[0] in ("Mean of iterations", "Deviation", "Mean of min of iterations")])
+    return {
+        "paladyn2018-population": [t1, t3, t4, mad],
+        "paladyn2018-table1": [t1],
+        "paladyn2018-table3": [t3],
+        "paladyn2018-table4": [t4],
+        "paladyn2018-mad": [mad],
+        "paladyn2018-fig18": [fig],
+        "paladyn2018-fig19": [fig],
+    }[entry]  # fmt: skip
+
+
+def write_population_entry(entry: str, summary: dict, folder: Path, out_dir: Path) -> dict:
+    """``<entry>.md`` and ``<entry>.json`` beside the study's folder; returns the JSON."""
+    from berenson.experiments.population_report import clean_json, markdown_table
+
+    figures = {"paladyn2018-fig18": ["fig_mean_iterations.png"],
+               "paladyn2018-fig19": ["fig_min_iterations.png"],
+               "paladyn2018-population": ["fig_mean_iterations.png", "fig_min_iterations.png",
+                                          "fig_mad.png"]}.get(entry, [])  # fmt: skip
+    md = [f"# Reproduction: {entry}", "", ENTRIES[entry], "",
+          f"Study `{summary['study']}`, {summary['n_robots']} robots, seed {summary['seed']}; "
+          f"all tables, per-robot results and report.html in `{folder}`.", ""]  # fmt: skip
+    for title, header, rows in population_tables(entry, summary):
+        md += [f"## {title}", "", markdown_table(header, rows)]
+    md += [f"![{f}]({folder.name}/{f})" for f in figures]
+    write_text(out_dir / f"{entry}.md", "\n".join(md) + "\n")
+    doc = {"entry": entry, "folder": str(folder), "figures": [str(folder / f) for f in figures],
+           **clean_json(summary)}  # fmt: skip
+    write_json(out_dir / f"{entry}.json", doc)
+    return doc
+
+
+# --------------------------------------------------------------------------- survey
+
+
+def run_survey_entry(entry: str, out_dir: Path) -> tuple[dict, str]:
+    """The seed's Table III answers analysed as its Table IV; writes ``<entry>.md``/``.json``."""
+    from berenson.experiments.population_report import clean_json
+    from berenson.experiments.survey import EXAMPLE, analyse_survey, read_answers, table4_markdown
+
+    result = analyse_survey(read_answers(EXAMPLE))
+    md = table4_markdown(result, seed=True)
+    write_text(out_dir / f"{entry}.md", f"# Reproduction: {entry}\n\n{ENTRIES[entry]}\n\n{md}")
+    write_json(out_dir / f"{entry}.json", {"entry": entry, "answers": str(EXAMPLE), **clean_json(result)})
+    return result, md

@@ -1,0 +1,92 @@
+"""``berenson reproduce NAME``: every family of entries end to end on the built-in data."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from berenson.cli import main
+from berenson.experiments.reproduce import ENTRIES, family
+
+
+def _err(capsys: pytest.CaptureFixture[str]) -> str:
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and "Traceback" not in err
+    return err
+
+
+def test_every_entry_has_a_family() -> None:
+    families = {family(e) for e in ENTRIES}
+    assert families == {"recognition", "population", "survey"}
+    assert {"paladyn2018-table1", "paladyn2018-table3", "paladyn2018-table4",
+            "paladyn2018-fig18", "paladyn2018-fig19", "roman2017-table4",
+            "roman2017-table2", "roman2017-fig8", "roman2017-fig9"} <= set(ENTRIES)  # fmt: skip
+
+
+def test_recognition_entry_builtin(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "r"
+    args = ["reproduce", "roman2017-fig8", "--kind", "builtin", "--test-per-object", "2"]
+    assert main([*args, "--out", str(out), "--quiet"]) == 0
+    printed = capsys.readouterr().out
+    assert "69.4 %" in printed and "OM" in printed and "NM" in printed
+    doc = json.loads((out / "roman2017-fig8.json").read_text())
+    nm = doc["kinds"]["builtin"]["nm"]
+    assert nm["n"] == 26 and 0.0 <= nm["label_accuracy"] <= 1.0
+    assert (out / "figures-builtin" / "figure8_position_error.png").is_file()
+    assert "| label right (Paladyn) | 68.6 % (892) |" in (out / "roman2017-fig8.md").read_text()
+
+
+def test_population_entries_builtin_share_one_run(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "p"
+    assert main(["reproduce", "paladyn2018-table3", "--kind", "builtin", "--out", str(out), "--quiet"]) == 0
+    printed = capsys.readouterr().out
+    assert "Table 3" in printed and "78.4" in printed  # the seed's P beside ours
+    doc = json.loads((out / "paladyn2018-table3.json").read_text())
+    assert doc["n_robots"] == 16 and doc["n_test_images"] == 18
+    for p in ("P", "P1", "P2"):
+        assert {"mean_iterations", "deviation", "mean_min_iterations", "successes"} <= set(
+            doc["populations"][p]
+        )
+    folder = Path(doc["folder"])
+    assert (folder / "report.html").is_file() and len(list((folder / "robots").glob("*.json"))) == 16
+    # the other entries reuse the finished robots
+    assert main(["reproduce", "paladyn2018-fig19", "--kind", "builtin", "--out", str(out), "--quiet"]) == 0
+    capsys.readouterr()
+    fig = json.loads((out / "paladyn2018-fig19.json").read_text())
+    assert fig["populations"] == doc["populations"]
+    assert [Path(f).name for f in fig["figures"]] == ["fig_min_iterations.png"]
+    assert "Fisher" not in (out / "paladyn2018-fig19.md").read_text()
+    assert main(["reproduce", "paladyn2018-mad", "--kind", "builtin", "--out", str(out), "--quiet"]) == 0
+    assert "Fisher's exact p" in capsys.readouterr().out
+
+
+def test_survey_entry(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["reproduce", "roman2017-table4", "--out", str(tmp_path)]) == 0
+    assert "0.3301" in capsys.readouterr().out
+    doc = json.loads((tmp_path / "roman2017-table4.json").read_text())
+    assert round(doc["questions"]["Q1"]["p_value"], 4) == 0.3301
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["paladyn2018-table1", "--kind", "coil"], "no --kind but builtin"),
+        (["paladyn2018-table1", "--kind", "builtin", "--workers", "0"], "--workers must be >= 1"),
+        (["roman2017-fig9", "--kind", "builtin", "--test-per-object", "0"], "--test-per-object"),
+    ],
+)
+def test_bad_options_one_line(tmp_path: Path, capsys, args: list[str], message: str) -> None:
+    assert main(["reproduce", *args, "--out", str(tmp_path / "o"), "--quiet"]) != 0
+    assert message in _err(capsys)
+
+
+def test_population_entry_without_dev_data(tmp_path: Path, capsys) -> None:
+    missing = tmp_path / "nowhere"
+    args = ["reproduce", "paladyn2018-table3", "--data", str(missing), "--out", str(tmp_path / "o")]
+    assert main(args) != 0
+    err = _err(capsys)
+    assert "dev data folder not found" in err and str(missing) in err
