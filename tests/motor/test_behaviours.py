@@ -148,3 +148,16 @@ def test_switch_holds_appreciation_while_a_liked_artwork_pulls() -> None:
     assert [sw.step(0.1, hold=True) for _ in range(7)][-1] == "route"  # capped at 3 s
     with pytest.raises(ValueError, match="appreciation_hold_max_s"):
         bh.SwitchParams(appreciation_s=10.0, appreciation_hold_max_s=5.0)
+
+
+def test_obstacle_input_is_the_max_of_shifted_gaussians() -> None:
+    rng = np.random.default_rng(2)
+    n = 360
+    table = bh._offset_table(n, BP.obstacle_sigma_deg)
+    angles = rng.uniform(-math.pi, math.pi, 30)
+    act = np.where(rng.random(30) < 0.5, rng.random(30), 0.0)
+    got = bh.obstacle_input(0.7, angles, act, BP, n)
+    idx = np.round((0.7 + angles + math.pi) / (2 * math.pi) * n).astype(np.intp) % n
+    keep = act > 0
+    ref = act[keep, None] * table[(np.arange(n)[None, :] - idx[keep, None]) % n]
+    np.testing.assert_array_equal(got, -BP.obstacle_gain * ref.max(axis=0))

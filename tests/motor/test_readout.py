@@ -106,3 +106,17 @@ def test_params_validated() -> None:
         ro.ReadoutParams(readout="nope")
     with pytest.raises(ValueError, match="max_linear_m_s"):
         ro.ReadoutParams(max_linear_m_s=0)
+
+
+def test_sensor_linear_speed_is_linear_speed_of_the_sensor_field() -> None:
+    from berenson.motor.behaviours import BehaviourParams, obstacle_activity
+
+    rng = np.random.default_rng(1)
+    n = P.n_neurons
+    angles = rng.uniform(-math.pi, math.pi, 60)
+    for _ in range(20):
+        act = obstacle_activity(rng.uniform(0.0, 1.5, 60), BehaviourParams())
+        assert ro.sensor_linear_speed(angles, act, n) == ro.linear_speed(
+            ro.sensor_field(angles, act, n)
+        )
+    assert ro.sensor_linear_speed(angles, np.zeros(60), n) == ro.linear_speed(np.zeros(n))

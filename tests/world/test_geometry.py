@@ -91,3 +91,26 @@ def test_hit_point_lies_on_ray_and_segment(seg: list[float], ang: float) -> None
     on_seg = s[0, :2] + u[0] * (s[0, 2:] - s[0, :2])
     np.testing.assert_allclose(hit, on_seg, atol=1e-6 * max(1.0, t[0]))
     assert point_segment_distance(hit[None, :], s)[0, 0] < 1e-6 * max(1.0, t[0])
+
+
+def test_segment_table_and_t_only_casts_give_the_same_floats() -> None:
+    from berenson.world.geometry import SegmentTable, ray_circles_t, ray_segments_t
+
+    rng = np.random.default_rng(3)
+    segs = rng.uniform(-5, 5, (20, 4))
+    segs[3, 2:] = segs[3, :2]  # a zero-length segment
+    pts = rng.uniform(-6, 6, (30, 2))
+    for s in (segs, segs[4:]):
+        np.testing.assert_array_equal(SegmentTable(s).distance(pts), point_segment_distance(pts, s))
+    ang = rng.uniform(-np.pi, np.pi, 40)
+    dirs = np.stack([np.cos(ang), np.sin(ang)], axis=1)
+    origins = rng.uniform(-3, 3, (40, 2))
+    np.testing.assert_array_equal(
+        ray_segments_t(origins, dirs, segs, t_min=0.0),
+        ray_segments(origins, dirs, segs, t_min=0.0)[0],
+    )
+    circles = rng.uniform(-4, 4, (6, 2))
+    radii = rng.uniform(0.1, 1.0, 6)
+    np.testing.assert_array_equal(
+        ray_circles_t(origins, dirs, circles, radii), ray_circles(origins, dirs, circles, radii)[0]
+    )

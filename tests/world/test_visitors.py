@@ -96,3 +96,19 @@ def test_crowd_walks_without_hitting_anything(museum) -> None:
 def test_visitor_params_validated(kwargs: dict) -> None:
     with pytest.raises(ValueError, match="VisitorParams"):
         VisitorParams(**kwargs)
+
+
+def test_floor_next_cell_is_the_nearest_neighbour_to_the_spot(museum) -> None:
+    from berenson.world.visitors import _NB, _floor
+
+    fl = _floor(museum, VisitorParams())
+    rng = np.random.default_rng(0)
+    cells = rng.integers(0, fl.nx * fl.ny, 300)
+    ij = np.stack(np.unravel_index(cells, (fl.nx, fl.ny)), axis=1)
+    nb = np.clip(ij[:, None, :] + _NB[None], 0, [fl.nx - 1, fl.ny - 1])
+    nb_flat = nb[..., 0] * fl.ny + nb[..., 1]
+    for k in range(len(fl.dist)):
+        d_nb = fl.dist[k][nb_flat]
+        best = np.argmin(d_nb, axis=1)
+        np.testing.assert_array_equal(fl.next_cell[k, cells], nb_flat[np.arange(300), best])
+        np.testing.assert_array_equal(fl.next_dist[k, cells], d_nb.min(axis=1))

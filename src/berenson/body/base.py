@@ -10,8 +10,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
-
 from berenson._rng import RngLike, as_generator
 from berenson.body.robot import Pose, wrap_angle
 
@@ -64,6 +62,17 @@ def arc_step(pose: Pose, linear_m_s: float, angular_rad_s: float, dt_s: float) -
     return Pose(pose.x_m + dx, pose.y_m + dy, wrap_angle(pose.theta_rad + dth))
 
 
+def _clamp(x: float, limit: float) -> float:
+    """``x`` clipped to ``[-limit, limit]``, NaN read as 0 (``limit`` finite and > 0).
+
+    The same float as ``float(np.clip(np.nan_to_num(x), -limit, limit))``, on plain floats.
+    """
+    x = float(x)
+    if math.isnan(x):
+        return 0.0
+    return float(min(max(x, -limit), limit))
+
+
 class DifferentialDrive:
     """Command clipping, motion proposals, noisy odometry and compass for one base."""
 
@@ -79,8 +88,8 @@ class DifferentialDrive:
     def command(self, linear_m_s: float, angular_rad_s: float) -> tuple[float, float]:
         """Clip to the speed limits (and to the wheels' limit), hold; return what was kept."""
         p = self.params
-        v = float(np.clip(np.nan_to_num(linear_m_s), -p.max_linear_m_s, p.max_linear_m_s))
-        w = float(np.clip(np.nan_to_num(angular_rad_s), -p.max_angular_rad_s, p.max_angular_rad_s))
+        v = _clamp(linear_m_s, p.max_linear_m_s)
+        w = _clamp(angular_rad_s, p.max_angular_rad_s)
         # Each wheel is limited to the top speed: scale both down together if one exceeds it.
         wheel = abs(v) + abs(w) * p.wheel_base_m / 2
         if wheel > p.max_linear_m_s:

@@ -16,6 +16,9 @@ import numpy as np
 EXPRESSIONS = ("joy", "sadness", "neutral", "surprise")
 
 
+_NUMBER = (int, float, np.floating, np.integer)  # what a pose coordinate may be given as
+
+
 @dataclass(frozen=True)
 class Pose:
     """A pose in the world frame: metres, and heading with 0 = +x, counter-clockwise positive."""
@@ -27,9 +30,7 @@ class Pose:
     def __post_init__(self) -> None:
         for name in ("x_m", "y_m", "theta_rad"):
             val = getattr(self, name)
-            if not isinstance(val, int | float | np.floating | np.integer) or not math.isfinite(
-                float(val)
-            ):
+            if not isinstance(val, _NUMBER) or not math.isfinite(float(val)):
                 raise ValueError(f"Pose.{name} must be a finite number, got {val!r}")
             object.__setattr__(self, name, float(val))
 
@@ -66,7 +67,7 @@ class RangeScan:
         for kind in ("infrared", "ultrasonic", "laser"):
             r = getattr(self, f"{kind}_m")
             a = getattr(self, f"{kind}_angles_rad")
-            if np.shape(r) != np.shape(a):
+            if _shape(r) != _shape(a):
                 raise ValueError(f"RangeScan.{kind}_m and {kind}_angles_rad differ in shape")
 
     def activity(self) -> tuple[np.ndarray, np.ndarray]:
@@ -85,6 +86,10 @@ class RangeScan:
             ]
         )
         return angles, np.clip(act, 0.0, 1.0)
+
+
+def _shape(x: object) -> tuple[int, ...]:
+    return x.shape if isinstance(x, np.ndarray) else np.shape(x)
 
 
 @runtime_checkable

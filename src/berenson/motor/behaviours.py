@@ -9,10 +9,12 @@ alternately inhibits route following and appreciation.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.lib.stride_tricks import sliding_window_view
 
 from berenson._rng import RngLike, as_generator
 from berenson.body.robot import RangeScan
@@ -109,7 +111,7 @@ class Appreciation:
         """Add one vision answer: winner column ``x_px`` seen at compass ``heading_rad``."""
         p = self.params
         target = wrap_rad(heading_rad + camera_angle_rad(x_px))
-        s = min(float(np.clip(strength, 0.0, 1.0)) * p.appreciation_gain, p.appreciation_max)
+        s = min(min(max(float(strength), 0.0), 1.0) * p.appreciation_gain, p.appreciation_max)
         if label == "positive":
             new = bump(target, s, p.input_sigma_deg, self.n)
         elif label == "negative":
@@ -203,8 +205,12 @@ class Exploration:
         if angles_rel_rad is not None and activity is not None and len(activity):
             rel = np.asarray(angles_rel_rad, dtype=float)
             act = np.asarray(activity, dtype=float)
-            off = np.abs(wrap_rad(rel - wrap_rad(self.heading_rad - heading_rad)))
-            near = off < math.radians(20)
+            # Only a sensor above 0.5 can trigger the re-draw: skip the angles when none is.
+            if (act > 0.5).any():
+                off = np.abs(wrap_rad(rel - wrap_rad(self.heading_rad - heading_rad)))
+                near = off < math.radians(20)
+            else:
+                near = np.zeros(0, dtype=bool)
             if near.any() and act[near].max() > 0.5:
                 free = rel[act == 0]
                 if len(free):
@@ -220,7 +226,31 @@ def obstacle_activity(ranges_m: np.ndarray, params: BehaviourParams) -> np.ndarr
     """Range -> activity in [0, 1]: 0 beyond ``obstacle_range_m``, 1 at ``obstacle_stop_m``."""
     r = np.asarray(ranges_m, dtype=float)
     a = (params.obstacle_range_m - r) / (params.obstacle_range_m - params.obstacle_stop_m)
-    return np.clip(a, 0.0, 1.0)
+    return np.minimum(1.0, np.maximum(0.0, a))  # np.clip(a, 0, 1), the same values
+
+
+_KINDS = ("infrared", "ultrasonic", "laser")
+
+
+def scan_readings(
+    scan: RangeScan, params: BehaviourParams
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Every range sensor of a ``RangeScan`` as (angles from the front, ranges, activity).
+
+    A reading at a sensor's maximum range means "nothing seen" and gives no activity.
+    """
+    ranges = [np.asarray(getattr(scan, f"{kind}_m"), dtype=float) for kind in _KINDS]
+    r = np.concatenate(ranges)
+    act = obstacle_activity(r, params)
+    start = 0
+    for kind, rk in zip(_KINDS, ranges, strict=True):
+        stop = start + len(rk)
+        act[start:stop][rk >= float(getattr(scan, f"{kind}_max_m")) - 1e-9] = 0.0
+        start = stop
+    angles = np.concatenate(
+        [np.asarray(getattr(scan, f"{kind}_angles_rad"), dtype=float) for kind in _KINDS]
+    )
+    return angles, r, act
 
 
 def scan_activity(scan: RangeScan, params: BehaviourParams) -> tuple[np.ndarray, np.ndarray]:
@@ -228,19 +258,25 @@ def scan_activity(scan: RangeScan, params: BehaviourParams) -> tuple[np.ndarray,
 
     A reading at a sensor's maximum range means "nothing seen" and gives no activity.
     """
-    angles, act = [], []
-    for kind in ("infrared", "ultrasonic", "laser"):
-        r = np.asarray(getattr(scan, f"{kind}_m"), dtype=float)
-        a = obstacle_activity(r, params)
-        a[r >= float(getattr(scan, f"{kind}_max_m")) - 1e-9] = 0.0
-        angles.append(np.asarray(getattr(scan, f"{kind}_angles_rad"), dtype=float))
-        act.append(a)
-    return np.concatenate(angles), np.concatenate(act)
+    angles, _, act = scan_readings(scan, params)
+    return angles, act
 
 
 def _offset_table(n_neurons: int, sigma_deg: float) -> np.ndarray:
     z = np.minimum(np.arange(n_neurons), n_neurons - np.arange(n_neurons)) * (360.0 / n_neurons)
     return np.exp(-(z**2) / (2 * sigma_deg**2))
+
+
+@functools.lru_cache(maxsize=16)
+def _offset_rows(n_neurons: int, sigma_deg: float) -> np.ndarray:
+    """Row ``n - i`` is the offset table shifted to neuron ``i``: ``table[(x - i) % n]``.
+
+    A read-only ``(n + 1, n)`` window view of the table written twice, computed once.
+    """
+    table = _offset_table(n_neurons, sigma_deg)
+    rows = sliding_window_view(np.concatenate([table, table]), n_neurons)
+    rows.flags.writeable = False
+    return rows
 
 
 def obstacle_input(
@@ -257,8 +293,8 @@ def obstacle_input(
         return np.zeros(n_neurons)
     where = heading_rad + np.asarray(angles_rel_rad, dtype=float)[keep] + math.pi
     idx = np.round(where / (2 * math.pi) * n_neurons).astype(np.intp) % n_neurons
-    table = _offset_table(n_neurons, params.obstacle_sigma_deg)
-    g = act[keep, None] * table[(np.arange(n_neurons)[None, :] - idx[:, None]) % n_neurons]
+    shifted = _offset_rows(n_neurons, params.obstacle_sigma_deg)[n_neurons - idx]
+    g = act[keep, None] * shifted
     return -params.obstacle_gain * g.max(axis=0)
 
 

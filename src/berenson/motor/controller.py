@@ -24,14 +24,13 @@ from berenson.motor.behaviours import (
     SwitchParams,
     joystick_input,
     obstacle_input,
-    scan_activity,
+    scan_readings,
 )
 from berenson.motor.readout import (
     ReadoutParams,
     guard_speed,
-    linear_speed,
     rotation_speed,
-    sensor_field,
+    sensor_linear_speed,
 )
 from berenson.neural import field as nf
 
@@ -148,7 +147,7 @@ class MotorController:
         if self._refractory_left_s > 0:
             self._refractory_left_s -= dt
             w_app, w_route = 0.0, 1.0
-        angles, act = scan_activity(scan, p.behaviours)
+        angles, ranges, act = scan_readings(scan, p.behaviours)
         inputs = obstacle_input(heading_rad, angles, act, p.behaviours, self.n)
         if joystick is not None:
             inputs += joystick_input(joystick, p.behaviours, self.n)
@@ -171,8 +170,8 @@ class MotorController:
         nf.step(self.field, inputs, dt, p.field)
         activity = nf.output(self.field.u, p.field)
         w = rotation_speed(activity, heading_rad, p.readout)
-        v = linear_speed(sensor_field(angles, act, self.n), p.readout)
-        v = min(v, guard_speed(angles, _ranges(scan), p.readout))
+        v = sensor_linear_speed(angles, act, self.n, p.readout)  # eq. 17
+        v = min(v, guard_speed(angles, ranges, p.readout))
         if joystick is not None:
             v *= joystick.speed
         habituating = False
@@ -217,12 +216,3 @@ class MotorController:
         lr = np.asarray(scan.laser_m)
         front = np.abs(la) <= math.radians(10.0)
         return bool(front.any() and lr[front].min() < hab.front_range_m)
-
-
-def _ranges(scan: RangeScan) -> np.ndarray:
-    return np.concatenate(
-        [
-            np.asarray(getattr(scan, f"{k}_m"), dtype=float)
-            for k in ("infrared", "ultrasonic", "laser")
-        ]
-    )

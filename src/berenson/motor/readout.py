@@ -13,6 +13,7 @@ for a narrow peak). ``readout_sigma_deg > 0`` uses a Gaussian of that width inst
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -86,42 +87,85 @@ def rotation_speed(
         total = float(a.sum())
         if total <= 0:
             return 0.0
-        slope = float(np.dot(a, np.sin(angles_rad(a.size) - heading_rad))) / total
+        slope = float(np.dot(a, np.sin(_angles(a.size) - heading_rad))) / total
     else:
         sigma = params.readout_sigma_deg if params.readout == "gaussian" else 0.0
         slope = activity_slope(a, heading_rad, sigma_deg=sigma)
-    return float(
-        np.clip(params.rotation_gain * slope, -params.max_angular_rad_s, params.max_angular_rad_s)
-    )
+    w = params.rotation_gain * slope
+    return float(min(max(w, -params.max_angular_rad_s), params.max_angular_rad_s))  # clip
+
+
+@functools.lru_cache(maxsize=16)
+def _angles(n_neurons: int) -> np.ndarray:
+    """:func:`~berenson.neural.field.angles_rad`, computed once per size (read-only)."""
+    a = angles_rad(n_neurons)
+    a.flags.writeable = False
+    return a
 
 
 def sensor_field(angles_rad_rel: np.ndarray, activity: np.ndarray, n_neurons: int) -> np.ndarray:
     """A(x): sensor activities placed on the neurons at their angles from the front (max per neuron)."""
     a = np.zeros(n_neurons)
     if len(activity):
-        idx = (
-            np.round(
-                (circular_distance_rad(np.asarray(angles_rad_rel), 0.0) + math.pi)
-                / (2 * math.pi)
-                * n_neurons
-            ).astype(int)
-            % n_neurons
-        )
-        np.maximum.at(a, idx, np.clip(np.asarray(activity, dtype=float), 0.0, 1.0))
+        idx = _sensor_neurons(np.asarray(angles_rad_rel), n_neurons)
+        np.maximum.at(a, idx, _clip01(np.asarray(activity, dtype=float)))
     return a
+
+
+def _sensor_neurons(angles_rad_rel: np.ndarray, n_neurons: int) -> np.ndarray:
+    """The neuron of each sensor angle (from the front) in :func:`sensor_field`."""
+    return (
+        np.round(
+            (circular_distance_rad(angles_rad_rel, 0.0) + math.pi) / (2 * math.pi) * n_neurons
+        ).astype(int)
+        % n_neurons
+    )
+
+
+def _clip01(a: np.ndarray) -> np.ndarray:
+    """``np.clip(a, 0, 1)`` (the same values) without its Python-level overhead."""
+    return np.minimum(1.0, np.maximum(0.0, a))
 
 
 def front_kernel(n_neurons: int, sigma_deg: float) -> np.ndarray:
     """C(x): Gaussian centred on the front (relative angle 0), peak 1."""
+    return _front_kernel(n_neurons, sigma_deg).copy()
+
+
+@functools.lru_cache(maxsize=16)
+def _front_kernel(n_neurons: int, sigma_deg: float) -> np.ndarray:
     d = angles_rad(n_neurons)
-    return np.exp(-(d**2) / (2 * math.radians(sigma_deg) ** 2))
+    c = np.exp(-(d**2) / (2 * math.radians(sigma_deg) ** 2))
+    c.flags.writeable = False
+    return c
 
 
 def linear_speed(sensor_activity: np.ndarray, params: ReadoutParams = ReadoutParams()) -> float:
     """Seeds eq. 17: ``s = Vmax * (1 - max_x A(x) C(x))`` with A(x) in [0, 1] in the robot frame."""
-    a = np.clip(np.asarray(sensor_activity, dtype=float), 0.0, 1.0)
-    c = front_kernel(a.size, params.front_sigma_deg)
+    a = _clip01(np.asarray(sensor_activity, dtype=float))
+    c = _front_kernel(a.size, params.front_sigma_deg)
     return float(params.max_linear_m_s * (1.0 - float(np.max(a * c))))
+
+
+def sensor_linear_speed(
+    angles_rad_rel: np.ndarray,
+    activity: np.ndarray,
+    n_neurons: int,
+    params: ReadoutParams = ReadoutParams(),
+) -> float:
+    """``linear_speed(sensor_field(angles_rad_rel, activity, n_neurons), params)``, the same float.
+
+    Only the sensors with some activity are looked at: with C(x) >= 0 and A(x) >= 0, the
+    maximum of A(x) C(x) over the neurons is the maximum over the active sensors of their
+    activity times C at their neuron (products round monotonically), or 0 when none is active.
+    """
+    act = np.asarray(activity, dtype=float)
+    on = ~(act <= 0)  # NaN stays in, as it does in sensor_field
+    if not on.any():
+        return float(params.max_linear_m_s * (1.0 - 0.0))
+    idx = _sensor_neurons(np.asarray(angles_rad_rel)[on], n_neurons)
+    c = _front_kernel(n_neurons, params.front_sigma_deg)
+    return float(params.max_linear_m_s * (1.0 - float(np.max(_clip01(act[on]) * c[idx]))))
 
 
 def guard_speed(
@@ -140,4 +184,4 @@ def guard_speed(
     if not ahead.any():
         return math.inf
     room = np.maximum(r[ahead] - params.guard_stop_m, 0.0)
-    return float(np.min(room / (c[ahead] * params.guard_time_s)))
+    return float((room / (c[ahead] * params.guard_time_s)).min())

@@ -24,7 +24,12 @@ from berenson._rng import RngLike, as_generator
 from berenson.body.robot import Pose
 from berenson.errors import BerensonError
 from berenson.io import is_image_path, read_image
-from berenson.world.geometry import point_segment_distance, points_in_polygon, polygon_segments
+from berenson.world.geometry import (
+    SegmentTable,
+    point_segment_distance,
+    points_in_polygon,
+    polygon_segments,
+)
 
 WALL_HEIGHT_M = 3.5
 #: Clearance the robot body needs from walls (its radius, see ``body.base.BaseParams``).
@@ -152,9 +157,15 @@ class Museum:
             self._cache["solid"] = np.ascontiguousarray(np.concatenate(parts, axis=0))
         return self._cache["solid"]
 
+    def solid_table(self) -> SegmentTable:
+        """:meth:`solid_segments` with their edges precomputed (repeated distance queries)."""
+        if "solid_table" not in self._cache:
+            self._cache["solid_table"] = SegmentTable(self.solid_segments())
+        return self._cache["solid_table"]
+
     def clearance(self, points: np.ndarray) -> np.ndarray:
         """Distance from each point ``(P, 2)`` to the nearest solid segment."""
-        d = point_segment_distance(points, self.solid_segments())
+        d = point_segment_distance(points, self.solid_table())
         return d.min(axis=1) if d.shape[1] else np.full(len(d), np.inf)
 
     def inside(self, points: np.ndarray) -> np.ndarray:

@@ -14,7 +14,7 @@ import numpy as np
 
 from berenson._rng import RngLike, as_generator
 from berenson.body.robot import Pose, RangeScan
-from berenson.world.geometry import point_segment_distance, ray_circles, ray_segments
+from berenson.world.geometry import SegmentTable, ray_circles_t, ray_segments_t
 
 
 @dataclass(frozen=True)
@@ -102,53 +102,87 @@ class RangeSensors:
         self._mount = np.concatenate([self._ir, np.repeat(self._us, k)])
         self._beam = np.concatenate([self._ir, us_dirs, self._laser])
         self._n_ir, self._n_us = len(self._ir), len(us_dirs)
+        # The readings of one scan, all sensors in a row: infrared, ultrasonic, laser.
+        n_ir, n_us, n_la = len(self._ir), len(self._us), len(self._laser)
+        self._groups = (slice(0, n_ir), slice(n_ir, n_ir + n_us), slice(n_ir + n_us, None))
+        self._r_max = np.concatenate(
+            [
+                np.full(n_ir, p.infrared_max_m),
+                np.full(n_us, p.ultrasonic_max_m),
+                np.full(n_la, p.laser_max_m),
+            ]
+        )
+        self._sd_fixed = np.concatenate(
+            [np.full(n_us, p.ultrasonic_sd_m), np.full(n_la, p.laser_sd_m)]
+        )  # ultrasonic and laser noise do not depend on the range
+        self._fixed_noisy = (p.ultrasonic_sd_m > 0, p.laser_sd_m > 0)
 
     def scan(
         self,
         pose: Pose,
-        segments: np.ndarray,
+        segments: np.ndarray | SegmentTable,
         circles: np.ndarray | None = None,
         *,
         rng: RngLike = None,
     ) -> RangeScan:
-        """Read every sensor at ``pose``; ``circles`` is ``(C, 3)`` ``[x, y, radius]`` (people)."""
+        """Read every sensor at ``pose``; ``circles`` is ``(C, 3)`` ``[x, y, radius]`` (people).
+
+        ``segments`` may be a :class:`~berenson.world.geometry.SegmentTable` (the museum's
+        :meth:`~berenson.world.museum.Museum.solid_table`), which spares recomputing edges.
+        """
         p = self.params
         th = pose.theta_rad
         c = np.array([pose.x_m, pose.y_m])
         mount = self._mount + th
+        m = len(mount)
         origins = np.empty((len(self._beam), 2))
-        origins[: len(mount)] = c + p.body_radius_m * np.stack(
-            [np.cos(mount), np.sin(mount)], axis=1
-        )
-        origins[len(mount) :] = c + p.laser_forward_m * np.array([math.cos(th), math.sin(th)])
+        origins[:m, 0] = c[0] + p.body_radius_m * np.cos(mount)
+        origins[:m, 1] = c[1] + p.body_radius_m * np.sin(mount)
+        origins[m:] = c + p.laser_forward_m * np.array([math.cos(th), math.sin(th)])
         beam = self._beam + th
-        dirs = np.stack([np.cos(beam), np.sin(beam)], axis=1)
-        # Only segments within reach can give a reading below the maximum (the sensors sit at
-        # most body_radius_m from the centre): the same readings, fewer ray-segment pairs.
-        if len(segments):
-            reach = p.body_radius_m + max(p.infrared_max_m, p.ultrasonic_max_m, p.laser_max_m)
-            segments = segments[point_segment_distance(c[None, :], segments)[0] <= reach]
-        t, _, _ = ray_segments(origins, dirs, segments, t_min=0.0)
+        dirs = np.empty((len(beam), 2))
+        np.cos(beam, out=dirs[:, 0])
+        np.sin(beam, out=dirs[:, 1])
+        # Only segments and people within reach can give a reading below the maximum (the
+        # sensors sit at most body_radius_m from the centre): the same readings, fewer pairs.
+        reach = p.body_radius_m + max(p.infrared_max_m, p.ultrasonic_max_m, p.laser_max_m)
+        table = segments if isinstance(segments, SegmentTable) else SegmentTable(segments)
+        near = table.segs[table.distance(c[None, :])[0] <= reach] if len(table) else table.segs
+        t = ray_segments_t(origins, dirs, near, t_min=0.0)
         if circles is not None and len(circles):
-            tc, _ = ray_circles(origins, dirs, circles[:, :2], circles[:, 2])
-            t = np.minimum(t, tc)
+            gap = np.hypot(circles[:, 0] - c[0], circles[:, 1] - c[1]) - circles[:, 2]
+            people = circles[gap <= reach]
+            if len(people):
+                t = np.minimum(t, ray_circles_t(origins, dirs, people[:, :2], people[:, 2]))
         n_ir, n_us = self._n_ir, self._n_us
         ir = t[:n_ir]
         us = t[n_ir : n_ir + n_us].reshape(len(self._us), -1).min(axis=1)
-        laser = t[n_ir + n_us :]
-        g = as_generator(rng)
-        ir = _noisy(ir, p.infrared_max_m, np.minimum(ir, p.infrared_max_m) * p.infrared_sd_rel, g)
-        us = _noisy(us, p.ultrasonic_max_m, np.full(len(us), p.ultrasonic_sd_m), g)
-        laser = _noisy(laser, p.laser_max_m, np.full(len(laser), p.laser_sd_m), g)
+        r = np.concatenate([ir, us, t[n_ir + n_us :]])
+        sd = np.concatenate([np.minimum(ir, p.infrared_max_m) * p.infrared_sd_rel, self._sd_fixed])
+        r = self._noisy(r, sd, as_generator(rng))
+        ir, us, laser = (r[g] for g in self._groups)
         return RangeScan(
             infrared_m=ir, infrared_angles_rad=self._ir.copy(), infrared_max_m=p.infrared_max_m,
             ultrasonic_m=us, ultrasonic_angles_rad=self._us.copy(), ultrasonic_max_m=p.ultrasonic_max_m,
             laser_m=laser, laser_angles_rad=self._laser.copy(), laser_max_m=p.laser_max_m,
         )  # fmt: skip
 
+    def _noisy(self, r: np.ndarray, sd: np.ndarray, g: np.random.Generator) -> np.ndarray:
+        """Noise and clipping of every reading ``r`` (one row: infrared, ultrasonic, laser).
 
-def _noisy(r: np.ndarray, r_max: float, sd: np.ndarray, g: np.random.Generator) -> np.ndarray:
-    seen = r < r_max
-    if np.any(sd > 0):
-        r = r + np.where(seen, sd, 0.0) * g.standard_normal(len(r))
-    return np.clip(np.where(seen, r, r_max), 0.0, r_max)
+        A reading at or beyond its maximum is the maximum, without noise. Each sensor kind
+        with any ``sd > 0`` draws one standard normal per reading, in the order infrared,
+        ultrasonic, laser (the draws of a row are those of one draw per kind, in turn).
+        """
+        r_max = self._r_max
+        seen = r < r_max
+        on = (bool((sd[self._groups[0]] > 0).any()), *self._fixed_noisy)
+        noisy = [grp for grp, o in zip(self._groups, on, strict=True) if o]
+        if len(noisy) == len(self._groups):
+            r = r + np.where(seen, sd, 0.0) * g.standard_normal(len(r))
+        elif noisy:
+            r = r.copy()
+            for grp in noisy:
+                k = len(r[grp])
+                r[grp] = r[grp] + np.where(seen[grp], sd[grp], 0.0) * g.standard_normal(k)
+        return np.minimum(r_max, np.maximum(0.0, np.where(seen, r, r_max)))  # clip to [0, max]

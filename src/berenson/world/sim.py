@@ -19,7 +19,6 @@ from berenson.body.base import BaseParams, DifferentialDrive
 from berenson.body.robot import Pose, RangeScan, RobotInterface
 from berenson.errors import BerensonError
 from berenson.world.camera import CameraParams, Frame, VisibleArtwork, get_camera
-from berenson.world.geometry import point_segment_distance
 from berenson.world.museum import Museum
 from berenson.world.sensors import RangeSensors, SensorParams
 from berenson.world.visitors import Crowd, Visitor, VisitorParams
@@ -116,7 +115,7 @@ class SimRobot(RobotInterface):
     def read_ranges(self) -> RangeScan:
         """Infrared, ultrasonic and laser ranges (walls, obstacles, pedestals and people)."""
         return self._sensors.scan(
-            self._pose, self.museum.solid_segments(), self.visitors.circles(), rng=self._sens_rng
+            self._pose, self.museum.solid_table(), self.visitors.circles(), rng=self._sens_rng
         )
 
     def read_compass(self) -> float:
@@ -174,7 +173,7 @@ class SimRobot(RobotInterface):
         pt = np.array([[pose.x_m, pose.y_m]])
         # Sub-steps are shorter than the radius: staying clear of every solid segment (the
         # outline included) is enough to never pass through one.
-        if float(point_segment_distance(pt, self.museum.solid_segments()).min(initial=np.inf)) < r:
+        if float(self.museum.solid_table().distance(pt).min(initial=np.inf)) < r:
             return False
         if len(people):
             d = np.hypot(people[:, 0] - pose.x_m, people[:, 1] - pose.y_m) - people[:, 2]

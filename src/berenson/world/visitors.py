@@ -10,6 +10,7 @@ judged both ways, as in the seeds' Figure 12.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -18,7 +19,6 @@ import numpy as np
 
 from berenson._rng import RngLike, as_generator
 from berenson.errors import BerensonError
-from berenson.world.geometry import point_segment_distance
 from berenson.world.museum import Museum
 
 JUDGEMENTS = ("positive", "negative")
@@ -209,6 +209,7 @@ class _Floor:
             int(math.ceil((museum.outline[:, 1].max() - lo[1]) / g)),
         )
         self.origin, self.g, self.nx, self.ny = lo, g, nx, ny
+        self.hi = np.array([nx - 1, ny - 1], dtype=np.int64)  # the last cell
         xs = lo[0] + (np.arange(nx) + 0.5) * g
         ys = lo[1] + (np.arange(ny) + 0.5) * g
         cx, cy = np.meshgrid(xs, ys, indexing="ij")
@@ -243,10 +244,34 @@ class _Floor:
             else np.zeros((0, nx * ny))
         )
         self.free_flat = self.free.ravel()
+        # Per artwork and cell: the neighbour cell a walker steps to (the first of the eight
+        # neighbours, clamped to the grid, with the least distance to the spot) and its
+        # distance; a step looks them up instead of comparing the eight again.
+        ij = np.stack(np.unravel_index(np.arange(nx * ny), (nx, ny)), axis=1)
+        nb = self.clamp(ij[:, None, :] + _NB[None, :, :])
+        nb_flat = nb[..., 0] * ny + nb[..., 1]  # (cells, 8)
+        self.next_cell = np.empty(self.dist.shape, dtype=np.int64)
+        self.next_dist = np.empty(self.dist.shape)
+        cells = np.arange(nx * ny)
+        for k, dist in enumerate(self.dist):  # one artwork at a time: (cells, 8) at most
+            d_nb = dist[nb_flat]
+            best = np.argmin(d_nb, axis=1)
+            self.next_cell[k] = nb_flat[cells, best]
+            self.next_dist[k] = d_nb[cells, best]
+
+    def cells(self, pts: np.ndarray) -> np.ndarray:
+        """Grid cell ``(P, 2)`` ``[i, j]`` of each point, clamped to the grid."""
+        ij = np.floor((pts - self.origin) / self.g).astype(np.int64)
+        return self.clamp(ij)
+
+    def clamp(self, ij: np.ndarray) -> np.ndarray:
+        """Integer cells ``(..., 2)`` clamped to the grid (a plain min/max: cheaper than clip)."""
+        return np.minimum(np.maximum(ij, 0), self.hi)
 
     def cell(self, pts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        ij = np.floor((pts - self.origin) / self.g).astype(np.int64)
-        return np.clip(ij[:, 0], 0, self.nx - 1), np.clip(ij[:, 1], 0, self.ny - 1)
+        """Grid cell indices ``(i, j)`` of each point, clamped to the grid."""
+        ij = self.cells(pts)
+        return ij[:, 0], ij[:, 1]
 
     def nearest_free(self, p: np.ndarray) -> int:
         free = np.nonzero(self.free.ravel())[0]
@@ -361,24 +386,20 @@ class Crowd:
         viewing = self.dwell_s > 0
         self.dwell_s = np.maximum(self.dwell_s - dt_s, 0.0)
         done = viewing & (self.dwell_s == 0)
-        if np.any(done):
+        if done.any():
             idx = np.nonzero(done)[0]
             self.target[idx] = self._pick_targets(idx, self.target[idx])
         walking = self.dwell_s == 0
         # Desired direction: down the distance field of the target spot.
-        ci, cj = fl.cell(self.positions)
-        ni = np.clip(ci[:, None] + _NB[None, :, 0], 0, fl.nx - 1)
-        nj = np.clip(cj[:, None] + _NB[None, :, 1], 0, fl.ny - 1)
-        d_nb = fl.dist[self.target[:, None], ni * fl.ny + nj]
-        best = np.argmin(d_nb, axis=1)
-        rows = np.arange(n)
+        ij = fl.cells(self.positions)
+        here = ij[:, 0] * fl.ny + ij[:, 1]
         goal = fl.spots[self.target]
         to_goal = goal - self.positions
         dist_goal = np.hypot(to_goal[:, 0], to_goal[:, 1])
-        step_to = fl.centres[ni[rows, best] * fl.ny + nj[rows, best]]
+        step_to = fl.centres[fl.next_cell[self.target, here]]
         direct = dist_goal < 1.5 * fl.g * 2
         desired = np.where(
-            direct[:, None] | ~np.isfinite(d_nb[rows, best])[:, None],
+            (direct | ~np.isfinite(fl.next_dist[self.target, here]))[:, None],
             to_goal,
             step_to - self.positions,
         )
@@ -386,10 +407,11 @@ class Crowd:
         # Repulsion from other people and the robot.
         others = self.positions
         if robot is not None:
-            others = np.vstack([others, robot[None, :2]])
+            others = np.concatenate([others, robot[None, :2]])
         diff = self.positions[:, None, :] - others[None, :, :]
         dd = np.hypot(diff[..., 0], diff[..., 1])
-        np.fill_diagonal(dd[:, :n], np.inf)
+        rows = np.arange(n)
+        dd[rows, rows] = np.inf
         push = np.where(
             (dd < p.personal_space_m)[..., None], diff / np.maximum(dd, 1e-6)[..., None] ** 2, 0.0
         ).sum(axis=1)
@@ -398,7 +420,7 @@ class Crowd:
         stride = np.minimum(p.speed_m_s * dt_s, dist_goal)
         arrive = walking & (dist_goal < 0.3)
         move = walking & ~arrive
-        if np.any(arrive):
+        if arrive.any():
             idx = np.nonzero(arrive)[0]
             self.dwell_s[idx] = self._rng.uniform(p.dwell_min_s, p.dwell_max_s, len(idx))
             nrm = np.array([self.museum.artworks[k].normal for k in self.target[idx]])
@@ -407,14 +429,18 @@ class Crowd:
         final = self.positions.copy()
         pending = move.copy()
         side = np.where(self._rng.random(n) < 0.5, 1.0, -1.0)
+        vx, vy = v[:, 0], v[:, 1]
+        vr = np.empty_like(v)
+        clear = _Clearance(self, robot)
         for ang in (0.0, 0.6, -0.6, 1.2, -1.2, 1.8, -1.8):
             if not pending.any():
                 break
             a = ang * side
             ca, sa = np.cos(a), np.sin(a)
-            vr = np.stack([ca * v[:, 0] - sa * v[:, 1], sa * v[:, 0] + ca * v[:, 1]], axis=1)
+            vr[:, 0] = ca * vx - sa * vy
+            vr[:, 1] = sa * vx + ca * vy
             cand = np.where(pending[:, None], final + vr * stride[:, None], final)
-            ok = pending & self._clear(cand, final, robot)
+            ok = pending & clear(cand, final)
             final = np.where(ok[:, None], cand, final)
             self.headings = np.where(ok, np.arctan2(vr[:, 1], vr[:, 0]), self.headings)
             pending &= ~ok
@@ -422,28 +448,51 @@ class Crowd:
         self.stuck_s = np.where(pending, self.stuck_s + dt_s, 0.0)
         self.positions = final
         lost = self.stuck_s > 3.0
-        if np.any(lost):
+        if lost.any():
             idx = np.nonzero(lost)[0]
             self.target[idx] = self._pick_targets(idx, self.target[idx])
             self.stuck_s[idx] = 0.0
 
-    def _clear(self, cand: np.ndarray, current: np.ndarray, robot: np.ndarray | None) -> np.ndarray:
-        """Which candidate positions are clear of walls, and of everyone's current and candidate spot."""
-        p = self.params
-        r = p.radius_m
-        segs = self.museum.solid_segments()
-        ok = (
-            point_segment_distance(cand, segs).min(axis=1) >= r
-            if len(segs)
-            else np.ones(len(cand), bool)
-        )
+
+class _Clearance:
+    """The clearance test of one crowd step (the robot and the thresholds are fixed for it).
+
+    A candidate position is clear when it keeps the radius from every solid segment, twice
+    the radius from everyone else's current and candidate spot, and the robot's radius plus
+    one from the robot. The people and the robot are tested in one ``(V, 2V + 1)`` distance
+    table: the same distances and comparisons as one table per kind.
+    """
+
+    def __init__(self, crowd: Crowd, robot: np.ndarray | None) -> None:
+        r = crowd.params.radius_m
+        n = len(crowd)
+        self.r = r
+        self.segs = crowd.museum.solid_table()
+        self.robot = None if robot is None else robot[None, :2]
+        thr = np.full(2 * n + (robot is not None), 2 * r)
+        if robot is not None:
+            thr[-1] = robot[2] + r
+        self.thr = thr
+        self.me = _oneself(n, len(thr))
+
+    def __call__(self, cand: np.ndarray, current: np.ndarray) -> np.ndarray:
+        """Which rows of ``cand`` ``(V, 2)`` are clear (``current``: where everyone stands)."""
+        segs = self.segs
+        ok = segs.distance(cand).min(axis=1) >= self.r if len(segs) else np.ones(len(cand), bool)
         # No "inside the outline" test: steps are shorter than the radius, so keeping clear of
         # every solid segment (the outline included) already keeps people inside.
-        n = len(cand)
-        for ref in (current, cand):
-            d = np.hypot(*(cand[:, None, :] - ref[None, :, :]).transpose(2, 0, 1))
-            d[np.arange(n), np.arange(n)] = np.inf
-            ok &= d.min(axis=1) >= 2 * r
-        if robot is not None:
-            ok &= np.hypot(*(cand - robot[None, :2]).T) >= robot[2] + r
+        parts = [current, cand] if self.robot is None else [current, cand, self.robot]
+        ref = np.concatenate(parts)
+        d = np.hypot(cand[:, None, 0] - ref[None, :, 0], cand[:, None, 1] - ref[None, :, 1])
+        ok &= ((d >= self.thr) | self.me).all(axis=1)
         return ok
+
+
+@functools.lru_cache(maxsize=8)
+def _oneself(n: int, width: int) -> np.ndarray:
+    """Read-only ``(n, width)`` mask of one's own current and candidate spot in the table."""
+    me = np.zeros((n, width), dtype=bool)
+    me[np.arange(n), np.arange(n)] = True
+    me[np.arange(n), n + np.arange(n)] = True
+    me.flags.writeable = False
+    return me
