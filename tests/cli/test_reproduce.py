@@ -36,6 +36,16 @@ def test_recognition_entry_builtin(tmp_path: Path, capsys: pytest.CaptureFixture
     assert nm["n"] == 26 and 0.0 <= nm["label_accuracy"] <= 1.0
     assert (out / "figures-builtin" / "figure8_position_error.png").is_file()
     assert "| label right (Paladyn) | 68.6 % (892) |" in (out / "roman2017-fig8.md").read_text()
+    assert doc["scene_params"]["same_hanging"] is True
+    scenes = out / "scenes-builtin-seed0-t2"
+    # the same options reuse the scenes; other scene parameters rebuild them
+    before = (scenes / "scenes.json").read_text()
+    assert main([*args, "--out", str(out), "--quiet"]) == 0
+    assert (scenes / "scenes.json").read_text() == before
+    assert main([*args, "--out", str(out), "--quiet", "--param", "same_hanging=false"]) == 0
+    capsys.readouterr()
+    assert json.loads((scenes / "scenes.json").read_text())["params"]["same_hanging"] is False
+    assert json.loads((out / "roman2017-fig8.json").read_text())["scene_params"]["same_hanging"] is False
 
 
 def test_population_entries_builtin_share_one_run(
@@ -77,6 +87,8 @@ def test_survey_entry(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> Non
         (["paladyn2018-table1", "--kind", "coil"], "no --kind but builtin"),
         (["paladyn2018-table1", "--kind", "builtin", "--workers", "0"], "--workers must be >= 1"),
         (["roman2017-fig9", "--kind", "builtin", "--test-per-object", "0"], "--test-per-object"),
+        (["roman2017-fig9", "--kind", "builtin", "--param", "same_hanging=maybe"], "same_hanging"),
+        (["roman2017-fig9", "--kind", "builtin", "--param", "bogus=1"], "NAME=VALUE"),
     ],
 )
 def test_bad_options_one_line(tmp_path: Path, capsys, args: list[str], message: str) -> None:

@@ -488,3 +488,45 @@ def test_each_image_has_its_own_generator(tmp_path: Path, kind: str) -> None:
     b = _small(tmp_path / "b", test_per_object=3, **kw)
     for r in _rows(a.learn_csv) + _rows(a.test_csv):
         assert (a.out_dir / r["image"]).read_bytes() == (b.out_dir / r["image"]).read_bytes()
+
+
+def test_same_hanging_is_the_default_and_keeps_each_painting_on_its_wall() -> None:
+    from berenson.experiments.scenes import _builtin_artworks, _WallBuilder
+
+    assert SceneParams().same_hanging is True and SceneParams().same_place is False
+    arts = _builtin_artworks()
+    names = [arts[0].name, arts[1].name]
+    for same in (True, False):
+        b = _WallBuilder(arts, names, SceneParams(same_hanging=same), np.random.default_rng(0))
+        rng = np.random.default_rng(1)
+        w1, w2 = b.hanging(names[0], rng)[0], b.hanging(names[0], rng)[0]
+        assert (w1 is w2) == same
+        assert (b.hanging(names[1], rng)[0] is w1) is False
+
+
+def test_coil_same_place_moves_the_whole_place_with_the_object(tmp_path: Path) -> None:
+    from berenson.experiments.scenes import _coil_objects, _CoilBuilder
+
+    _write_coil(tmp_path / "coil", 6)
+    objs = _coil_objects(tmp_path / "coil")
+    names = sorted(objs)[:2]
+    b = _CoilBuilder(objs, names, SceneParams(same_place=True, distractors=(2, 2)))
+    place = b.place(names[0], np.random.default_rng(0))
+    assert b.place(names[0], np.random.default_rng(99)) is place  # made once, then kept
+    assert len(place.others) == 2 and {o[0] for o in place.others} <= set(sorted(objs)[2:])
+    assert place.canvas.shape == (480, 640)
+    a = b._at_place(place, 160.0, 120.0, 1.0)
+    moved = b._at_place(place, 172.0, 111.0, 1.0)  # the object 12 px right, 9 px up
+    assert np.array_equal(moved[:-9, 12:], a[9:, :-12])
+    # a place of its own for another object
+    assert not np.array_equal(b.place(names[1], np.random.default_rng(1)).canvas, place.canvas)
+
+
+def test_coil_same_place_build_is_deterministic(tmp_path: Path) -> None:
+    _write_coil(tmp_path / "coil", 6)
+    kw = dict(kind="coil", source=tmp_path / "coil", n_objects=2, learn_per_object=2,
+              test_per_object=2, rng=4, progress=False, params=SceneParams(same_place=True))  # fmt: skip
+    a, b = build_scenes(tmp_path / "a", **kw), build_scenes(tmp_path / "b", **kw)
+    for r in _rows(a.learn_csv) + _rows(a.test_csv):
+        assert (a.out_dir / r["image"]).read_bytes() == (b.out_dir / r["image"]).read_bytes()
+    assert json.loads(a.json_path.read_text())["params"]["same_place"] is True

@@ -20,6 +20,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                         "shared data); population: builtin for the built-in study (default: the dev data)")  # fmt: skip
     p.add_argument("--data", metavar="DIR", help="the dev data folder (default $BERENSON_DATA/dev or ../shared/data/dev)")
     p.add_argument("--workers", type=int, default=1, help="population: local worker processes (default 1)")
+    p.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
+                   help="recognition: a scene parameter (repeatable), e.g. same_hanging=false; "
+                        "see berenson scenes")  # fmt: skip
     p.add_argument("--out", metavar="DIR", default="out/reproduce", help="scenes, report and figures")
     p.add_argument("--seed", type=int, default=0, help="seed of the scenes and the learning order")
     p.add_argument("--test-per-object", type=int, default=100, help="test images per object (seeds: 100)")
@@ -35,6 +38,7 @@ def run(args: argparse.Namespace) -> int:
     from rich.table import Table
 
     from berenson.commands._common import brain_params
+    from berenson.commands.scenes import parse_params
     from berenson.errors import BerensonError
     from berenson.experiments.reproduce import (
         comparison_rows,
@@ -52,10 +56,11 @@ def run(args: argparse.Namespace) -> int:
         raise BerensonError("--test-per-object must be >= 1")
     kinds = tuple(dict.fromkeys(args.kind or ("coil", "paintings")))
     params = brain_params(args)
+    scene_params = parse_params(args.param)
     out = Path(args.out)
     results = run_recognition(kinds=kinds, out_dir=out, data_dir=Path(args.data) if args.data else None,
                               seed=args.seed, test_per_object=args.test_per_object, params=params,
-                              progress=not args.quiet)  # fmt: skip
+                              progress=not args.quiet, scene_params=scene_params)  # fmt: skip
     console = Console()
     for res in results:
         t = Table(title=f"{args.entry}: {res.kind} scenes, seed {args.seed}")
@@ -64,7 +69,7 @@ def run(args: argparse.Namespace) -> int:
         for row in comparison_rows(res):
             t.add_row(*row)
         console.print(t)
-    write_report(results, out, entry=args.entry, params=params)
+    write_report(results, out, entry=args.entry, params=params, scene_params=scene_params)
     console.print(f"report: {out / (args.entry + '.md')}, {out / (args.entry + '.json')}")
     return 0
 

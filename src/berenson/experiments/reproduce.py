@@ -22,6 +22,7 @@ from pathlib import Path
 from berenson.brain import BrainParams
 from berenson.errors import BerensonError
 from berenson.experiments.recognition import SEEDS, Evaluation, eval_sets
+from berenson.experiments.scenes import SceneParams
 from berenson.io import write_json, write_text
 from berenson.paths import dev_data_dir
 
@@ -74,9 +75,13 @@ class KindResult:
 
 
 def scenes_for(kind: str, out_dir: Path, *, data_dir: Path | None, seed: int,
-               test_per_object: int, progress: bool) -> Path:  # fmt: skip
-    """Build (or reuse, if complete and identical) the scene set of ``kind`` under ``out_dir``."""
+               test_per_object: int, progress: bool,
+               scene_params: SceneParams | None = None) -> Path:  # fmt: skip
+    """Build (or reuse, if complete and built the same way) the scene set of ``kind`` under
+    ``out_dir``; a folder built with other parameters is rebuilt."""
     from berenson.experiments.scenes import build_scenes
+
+    sp = scene_params or SceneParams()
 
     source = None
     if kind in ("coil", "paintings"):
@@ -90,16 +95,19 @@ def scenes_for(kind: str, out_dir: Path, *, data_dir: Path | None, seed: int,
             )
     target = out_dir / f"scenes-{kind}-seed{seed}-t{test_per_object}"
     meta = target / "scenes.json"
+    want = {"complete": True, "kind": kind, "seed": seed, "n_objects": 13, "learn_per_object": 10,
+            "test_per_object": test_per_object, "source": None if source is None else str(source)}  # fmt: skip
     if meta.exists():
         try:
             info = json.loads(meta.read_text())
-            if info.get("complete") and info.get("seed") == seed:
+            same = all(info.get(k) == v for k, v in want.items())
+            if same and SceneParams.from_dict(info.get("params", {})) == sp:
                 return target
-        except (OSError, json.JSONDecodeError):
+        except (OSError, ValueError, TypeError):  # unreadable or older: rebuild
             pass
     build_scenes(target, kind=kind, source=source, n_objects=13, learn_per_object=10,
                  test_per_object=test_per_object, rng=seed, progress=progress,
-                 overwrite=meta.exists())  # fmt: skip
+                 overwrite=meta.exists(), params=sp)  # fmt: skip
     return target
 
 
@@ -112,12 +120,13 @@ def run_recognition(
     test_per_object: int = 100,
     params: BrainParams | None = None,
     progress: bool = True,
+    scene_params: SceneParams | None = None,
 ) -> list[KindResult]:
     """Build the scenes and evaluate OM and NM on each kind (same learned brain for both)."""
     results = []
     for kind in kinds:
-        d = scenes_for(kind, out_dir, data_dir=data_dir, seed=seed,
-                       test_per_object=test_per_object, progress=progress)  # fmt: skip
+        d = scenes_for(kind, out_dir, data_dir=data_dir, seed=seed, test_per_object=test_per_object,
+                       progress=progress, scene_params=scene_params)  # fmt: skip
         _, ev = eval_sets(d / "learn.csv", d / "test.csv", params=params, models=("nm", "om"),
                           rng=seed, progress=progress, n_examples=6)  # fmt: skip
         results.append(KindResult(kind, d, ev))
@@ -151,11 +160,15 @@ def comparison_rows(res: KindResult) -> list[tuple[str, str, str, str]]:
     ]  # fmt: skip
 
 
-def write_report(results: list[KindResult], out_dir: Path, *, entry: str, params: BrainParams) -> dict:
+def write_report(results: list[KindResult], out_dir: Path, *, entry: str, params: BrainParams,
+                 scene_params: SceneParams | None = None) -> dict:  # fmt: skip
     """Markdown + JSON + figures; returns the JSON document."""
+    from dataclasses import asdict
+
     from berenson.experiments.recognition_plots import figure8, figure9, write_plots
 
-    doc: dict = {"entry": entry, "seeds": SEEDS, "params": params.to_dict(), "kinds": {}}
+    doc: dict = {"entry": entry, "seeds": SEEDS, "params": params.to_dict(),
+                 "scene_params": asdict(scene_params or SceneParams()), "kinds": {}}  # fmt: skip
     md = [f"# Reproduction: {entry}", "", ENTRIES[entry], ""]
     for res in results:
         figdir = out_dir / f"figures-{res.kind}"

@@ -103,6 +103,9 @@ class SceneParams:
     distractors: tuple[int, int] = (2, 4)  # other COIL objects per image
     distractor_scale: Range = (0.6, 1.0)
     max_overlap: float = 0.15  # of the target's box a distractor may cover
+    # True: an object keeps its place (backdrop, table, neighbours) in every view, shifted
+    # and scaled with it (no parallax); False: new clutter in each view
+    same_place: bool = False
     mask_threshold: float = 12.0  # grey levels above the COIL background level
     # --- paintings: museum walls
     fov_deg: float = 60.0  # horizontal field of view of the camera (seeds: 60 degrees)
@@ -115,7 +118,9 @@ class SceneParams:
     neighbours_per_side: tuple[int, int] = (1, 2)
     frame_m: Range = (0.03, 0.08)
     px_per_m: float = 160.0  # resolution of the wall plane
-    same_hanging: bool = False  # True: a painting keeps its wall and neighbours in every view
+    # True (the seeds' museum: test images recorded where the artworks hang): a painting keeps
+    # its wall and neighbours in every view; False: a new wall and neighbours in each view
+    same_hanging: bool = True
     # --- camera effects
     learn_jitter_px: float = 0.0  # teacher's centring error (0: exactly centred)
     learn_noise_sd: float = 2.0
@@ -768,6 +773,15 @@ class _Shot:
     centre: tuple[float, float]
 
 
+@dataclass(frozen=True)
+class _Place:
+    """Where a COIL object stands (``same_place``): the backdrop canvas (twice the view, the
+    object at its centre) and its neighbours (name, angle, scale, dx, dy, tilt) around it."""
+
+    canvas: np.ndarray
+    others: tuple[tuple[str, int, float, float, float, float], ...]
+
+
 class _CoilBuilder:
     """Table-top scenes: a COIL object among other COIL objects on a textured background."""
 
@@ -779,6 +793,7 @@ class _CoilBuilder:
         self.pool = [o for o in objects if o not in set(targets)]
         self.p = params
         self._cache: dict[tuple[str, int], tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+        self._places: dict[str, _Place] = {}
         self.backgrounds = [
             builtin_image(n)
             for n in BUILTIN_ARTWORKS + BUILTIN_TEXTURES
@@ -821,29 +836,67 @@ class _CoilBuilder:
         test = sorted(set(cand) - set(learn)) or sorted(set(range(0, 360, 5)) - set(learn)) or learn
         return learn, test
 
-    def _background(self, rng: np.random.Generator) -> np.ndarray:
+    def _background(self, rng: np.random.Generator, *, place: bool = False) -> np.ndarray:
+        """A backdrop above a table top: the view's size, or with ``place`` a canvas twice
+        as wide and high whose centre is where the object stands (its place)."""
         p = self.p
-        shape = (p.height_px, p.width_px)
+        h, w = (2 * p.height_px, 2 * p.width_px) if place else (p.height_px, p.width_px)
+        top = p.height_px / 2 if place else 0.0  # where the centred view starts in the canvas
         bg = _texture_from(
             self.backgrounds[int(rng.integers(len(self.backgrounds)))],
             rng,
-            shape,
+            (h, w),
             contrast=(0.35, 0.8),
             zoom=(1.0, 2.5),
         )
         # a table top: the lower part of the view is another surface
-        edge = int(rng.uniform(0.55, 0.8) * p.height_px)
+        edge = int(top + rng.uniform(0.55, 0.8) * p.height_px)
         table = _texture_from(
             self.backgrounds[int(rng.integers(len(self.backgrounds)))],
             rng,
-            (p.height_px - edge, p.width_px),
+            (h - edge, w),
             contrast=(0.2, 0.5),
             zoom=(1.5, 3.0),
         )
         bg[edge:] = table
         return bg
 
-    def shot(self, name: str, angle: int, rng: np.random.Generator, *, learning: bool) -> _Shot:
+    def place(self, name: str, rng: np.random.Generator) -> _Place:
+        """The object's place (``same_place``): made once from ``rng``, then kept."""
+        if name not in self._places:
+            p = self.p
+            w, h = p.width_px, p.height_px
+            canvas = self._background(rng, place=True)
+            _, _, box = self._view(name, 0)
+            k = int(rng.integers(p.distractors[0], p.distractors[1] + 1)) if self.pool else 0
+            others = []
+            for _ in range(k):
+                dname = self.pool[int(rng.integers(len(self.pool)))]
+                angle = int(rng.integers(0, 72)) * 5
+                _, _, dbox = self._view(dname, angle)
+                ds = p.learn_scale * float(rng.uniform(*p.distractor_scale))
+                tilt = float(rng.uniform(-10, 10))
+                tb = box * p.learn_scale
+                for _try in range(30):
+                    rx, ry = float(rng.uniform(-w / 2, w / 2)), float(rng.uniform(-0.3 * h, 0.35 * h))
+                    db = dbox * ds + np.array([rx, ry, rx, ry])
+                    ix = max(0.0, min(tb[2], db[2]) - max(tb[0], db[0]))
+                    iy = max(0.0, min(tb[3], db[3]) - max(tb[1], db[1]))
+                    if ix * iy <= p.max_overlap * (tb[2] - tb[0]) * (tb[3] - tb[1]):
+                        others.append((dname, angle, ds, rx, ry, tilt))
+                        break
+            self._places[name] = _Place(canvas, tuple(others))
+        return self._places[name]
+
+    def shot(
+        self,
+        name: str,
+        angle: int,
+        rng: np.random.Generator,
+        *,
+        learning: bool,
+        place: _Place | None = None,
+    ) -> _Shot:
         p = self.p
         w, h = p.width_px, p.height_px
         img, mask, box = self._view(name, angle)
@@ -860,6 +913,10 @@ class _CoilBuilder:
             hi_y = min(h - 2 - b[3], h / 2 + p.test_y_offset_px)
             cx = float(rng.uniform(lo_x, hi_x)) if hi_x > lo_x else w / 2
             cy = float(rng.uniform(lo_y, hi_y)) if hi_y > lo_y else h / 2
+        if place is not None:
+            scene = self._at_place(place, cx, cy, scale / p.learn_scale)
+            scene, centre = compose_scene(scene, img, mask, centre_px=(cx, cy), scale=scale)
+            return _Shot(_camera(scene, rng, p, learning=learning), centre)
         scene = self._background(rng)
         tb = box * scale + np.array([cx, cy, cx, cy])
         k = int(rng.integers(p.distractors[0], p.distractors[1] + 1)) if self.pool else 0
@@ -884,6 +941,20 @@ class _CoilBuilder:
                     break
         scene, centre = compose_scene(scene, img, mask, centre_px=(cx, cy), scale=scale)
         return _Shot(_camera(scene, rng, p, learning=learning), centre)
+
+
+    def _at_place(self, place: _Place, cx: float, cy: float, zoom: float) -> np.ndarray:
+        """The view of a place with the object's centre at (cx, cy): the backdrop shifted,
+        the neighbours at their places, ``zoom`` times nearer or further."""
+        p = self.p
+        w, h = p.width_px, p.height_px
+        x0, y0 = round(w - cx), round(h - cy)  # the canvas centre lands on (cx, cy)
+        scene = place.canvas[y0 : y0 + h, x0 : x0 + w].copy()
+        for dname, angle, ds, rx, ry, tilt in place.others:
+            dimg, dmask, _ = self._view(dname, angle)
+            scene, _ = compose_scene(scene, dimg, dmask, centre_px=(cx + zoom * rx, cy + zoom * ry),
+                                     scale=ds * zoom, angle_deg=tilt)  # fmt: skip
+        return scene
 
 
 def _camera(
@@ -1328,7 +1399,8 @@ def build_scenes(
                             if phase == "learn"
                             else test_angles[int(ig.integers(len(test_angles)))]
                         )
-                        shot = builder.shot(o.name, angle, ig, learning=phase == "learn")
+                        place = builder.place(o.name, g_hang) if p.same_place else None
+                        shot = builder.shot(o.name, angle, ig, learning=phase == "learn", place=place)
                     else:
                         shot = builder.shot(o.name, ig, learning=phase == "learn", hang_rng=g_hang)
                     rel = f"{phase}/{o.name}_{k:03d}.png"
