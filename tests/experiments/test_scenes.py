@@ -511,15 +511,57 @@ def test_coil_same_place_moves_the_whole_place_with_the_object(tmp_path: Path) -
     objs = _coil_objects(tmp_path / "coil")
     names = sorted(objs)[:2]
     b = _CoilBuilder(objs, names, SceneParams(same_place=True, distractors=(2, 2)))
-    place = b.place(names[0], np.random.default_rng(0))
+    place = b.place(names[0], np.random.default_rng(0), 40.0)
     assert b.place(names[0], np.random.default_rng(99)) is place  # made once, then kept
     assert len(place.others) == 2 and {o[0] for o in place.others} <= set(sorted(objs)[2:])
-    assert place.canvas.shape == (480, 640)
-    a = b._at_place(place, 160.0, 120.0, 1.0)
-    moved = b._at_place(place, 172.0, 111.0, 1.0)  # the object 12 px right, 9 px up
+    a = b._at_place(place, 160.0, 120.0, 1.0, 40.0)
+    moved = b._at_place(place, 172.0, 111.0, 1.0, 40.0)  # the object 12 px right, 9 px up
     assert np.array_equal(moved[:-9, 12:], a[9:, :-12])
     # a place of its own for another object
-    assert not np.array_equal(b.place(names[1], np.random.default_rng(1)).canvas, place.canvas)
+    assert not np.array_equal(b.place(names[1], np.random.default_rng(1)).backdrop, place.backdrop)
+
+
+def test_coil_same_place_parallax_of_an_orbiting_camera(tmp_path: Path) -> None:
+    import math
+
+    from berenson.experiments.scenes import _coil_objects, _CoilBuilder
+
+    _write_coil(tmp_path / "coil", 3)
+    objs = _coil_objects(tmp_path / "coil")
+    p = SceneParams(same_place=True, distractors=(0, 0), place_backdrop_depth=1.0)
+    b = _CoilBuilder(objs, sorted(objs)[:1], p)
+    place = b.place(sorted(objs)[0], np.random.default_rng(0), 90.0)
+    front = b._at_place(place, 160.0, 120.0, 1.0, 90.0)
+    turned = b._at_place(place, 160.0, 120.0, 1.0, 120.0)  # 30 degrees round the object
+    # the backdrop (depth 1: halfway between camera and infinity) slides f/2 sin 30 deg px
+    shift = round(p.focal_px * 0.5 * math.sin(math.radians(30)))
+    assert shift == round(b._shift_px(1.0, math.radians(30))) and shift > 30
+    row = 10  # above the table edge in both views
+    assert np.array_equal(turned[row, shift:], front[row, : 320 - shift])
+    # the table (depth 0.3) slides less than the backdrop
+    table_shift = round(b._shift_px(0.3, math.radians(30)))
+    assert 0 < table_shift < shift
+    assert np.array_equal(turned[-1, table_shift:], front[-1, : 320 - table_shift])
+
+
+def test_coil_same_place_neighbours_orbit_turn_and_scale(tmp_path: Path) -> None:
+    from berenson.experiments.scenes import _coil_objects, _CoilBuilder, _Place
+
+    _write_coil(tmp_path / "coil", 3)
+    objs = _coil_objects(tmp_path / "coil")
+    b = _CoilBuilder(objs, sorted(objs)[:1], SceneParams(same_place=True))
+    blank = np.zeros(b._canvas_shape(), np.float32)
+    f = b.p.focal_px
+    other = sorted(objs)[1]
+    # one neighbour 100 px to the right at the object's depth: after a 90-degree orbit it
+    # stands 100 px before the object, on the axis, larger by f / (f - 100)
+    place = _Place(blank, blank, 10**6, ((other, 0, 1.0, 100.0, 0.0, 0.0, 0.0),), 0.0)
+    ys, xs = np.nonzero(b._at_place(place, 160.0, 120.0, 1.0, 0.0) > 1)
+    assert abs(xs.mean() - 260) < 4 and abs(ys.mean() - 120) < 4
+    img = b._at_place(place, 160.0, 120.0, 1.0, 90.0)
+    ys2, xs2 = np.nonzero(img > 1)
+    assert abs(xs2.mean() - 160) < 4
+    assert abs(len(xs2) / (len(xs) * (f / (f - 100)) ** 2) - 1) < 0.1
 
 
 def test_coil_same_place_build_is_deterministic(tmp_path: Path) -> None:

@@ -103,9 +103,12 @@ class SceneParams:
     distractors: tuple[int, int] = (2, 4)  # other COIL objects per image
     distractor_scale: Range = (0.6, 1.0)
     max_overlap: float = 0.15  # of the target's box a distractor may cover
-    # True: an object keeps its place (backdrop, table, neighbours) in every view, shifted
-    # and scaled with it (no parallax); False: new clutter in each view
+    # True: an object keeps its place (backdrop, table, neighbours) in every view, seen by a
+    # camera that orbits the object by the view's turn of angle (parallax); False: new
+    # clutter in each view
     same_place: bool = False
+    place_backdrop_depth: float = 1.0  # backdrop behind the object, in camera distances
+    place_neighbour_depth: Range = (-0.2, 0.4)  # neighbours behind (+) or before the object
     mask_threshold: float = 12.0  # grey levels above the COIL background level
     # --- paintings: museum walls
     fov_deg: float = 60.0  # horizontal field of view of the camera (seeds: 60 degrees)
@@ -158,6 +161,9 @@ class SceneParams:
                 raise ValueError(f"{name}: must be >= 0, got {getattr(self, name)}")
         if self.learn_arc_deg > 360:
             raise ValueError(f"learn_arc_deg: must be <= 360, got {self.learn_arc_deg}")
+        if not self.place_backdrop_depth >= 0:
+            raise ValueError(f"place_backdrop_depth: must be >= 0, got {self.place_backdrop_depth}")
+        _check_range("place_neighbour_depth", self.place_neighbour_depth, lo=-0.5)
         if not 0 <= self.max_overlap <= 1:
             raise ValueError(f"max_overlap: must be in [0, 1], got {self.max_overlap}")
         for name in ("glare_prob", "occluder_prob"):
@@ -775,11 +781,16 @@ class _Shot:
 
 @dataclass(frozen=True)
 class _Place:
-    """Where a COIL object stands (``same_place``): the backdrop canvas (twice the view, the
-    object at its centre) and its neighbours (name, angle, scale, dx, dy, tilt) around it."""
+    """Where a COIL object stands (``same_place``), in the frame of its front view: the
+    backdrop and the table top as canvases (the object at their centre, rows past ``edge``
+    are table), the neighbours (name, angle, scale, dx, dy, depth, tilt; offsets and depth in
+    pixels at the object's distance) and the object's front angle."""
 
-    canvas: np.ndarray
-    others: tuple[tuple[str, int, float, float, float, float], ...]
+    backdrop: np.ndarray
+    table: np.ndarray
+    edge: int
+    others: tuple[tuple[str, int, float, float, float, float, float], ...]
+    front_deg: float
 
 
 class _CoilBuilder:
@@ -836,38 +847,50 @@ class _CoilBuilder:
         test = sorted(set(cand) - set(learn)) or sorted(set(range(0, 360, 5)) - set(learn)) or learn
         return learn, test
 
-    def _background(self, rng: np.random.Generator, *, place: bool = False) -> np.ndarray:
-        """A backdrop above a table top: the view's size, or with ``place`` a canvas twice
-        as wide and high whose centre is where the object stands (its place)."""
+    def _background(self, rng: np.random.Generator) -> np.ndarray:
         p = self.p
-        h, w = (2 * p.height_px, 2 * p.width_px) if place else (p.height_px, p.width_px)
-        top = p.height_px / 2 if place else 0.0  # where the centred view starts in the canvas
+        shape = (p.height_px, p.width_px)
         bg = _texture_from(
             self.backgrounds[int(rng.integers(len(self.backgrounds)))],
             rng,
-            (h, w),
+            shape,
             contrast=(0.35, 0.8),
             zoom=(1.0, 2.5),
         )
         # a table top: the lower part of the view is another surface
-        edge = int(top + rng.uniform(0.55, 0.8) * p.height_px)
+        edge = int(rng.uniform(0.55, 0.8) * p.height_px)
         table = _texture_from(
             self.backgrounds[int(rng.integers(len(self.backgrounds)))],
             rng,
-            (h - edge, w),
+            (p.height_px - edge, p.width_px),
             contrast=(0.2, 0.5),
             zoom=(1.5, 3.0),
         )
         bg[edge:] = table
         return bg
 
-    def place(self, name: str, rng: np.random.Generator) -> _Place:
+    def _shift_px(self, depth: float, turn_rad: float) -> float:
+        """How far a surface ``depth`` camera distances behind the object slides in the view
+        when the camera orbits the object by ``turn_rad`` (the object stays centred)."""
+        return self.p.focal_px * depth / (1.0 + depth) * math.sin(turn_rad)
+
+    def _canvas_shape(self) -> tuple[int, int]:
+        p = self.p
+        slack = math.ceil(self._shift_px(p.place_backdrop_depth, math.pi / 2)) + 2
+        return 2 * p.height_px, 2 * (p.width_px + slack)
+
+    def place(self, name: str, rng: np.random.Generator, front_deg: float = 0.0) -> _Place:
         """The object's place (``same_place``): made once from ``rng``, then kept."""
         if name not in self._places:
             p = self.p
             w, h = p.width_px, p.height_px
-            canvas = self._background(rng, place=True)
-            _, _, box = self._view(name, 0)
+            shape = self._canvas_shape()
+            backdrop = _texture_from(self.backgrounds[int(rng.integers(len(self.backgrounds)))],
+                                     rng, shape, contrast=(0.35, 0.8), zoom=(1.0, 2.5))  # fmt: skip
+            table = _texture_from(self.backgrounds[int(rng.integers(len(self.backgrounds)))],
+                                  rng, shape, contrast=(0.2, 0.5), zoom=(1.5, 3.0))  # fmt: skip
+            edge = int(h / 2 + rng.uniform(0.55, 0.8) * h)  # as in a view of the object centred
+            _, _, box = self._view(name, int(round(front_deg / 5) * 5) % 360)
             k = int(rng.integers(p.distractors[0], p.distractors[1] + 1)) if self.pool else 0
             others = []
             for _ in range(k):
@@ -876,6 +899,7 @@ class _CoilBuilder:
                 _, _, dbox = self._view(dname, angle)
                 ds = p.learn_scale * float(rng.uniform(*p.distractor_scale))
                 tilt = float(rng.uniform(-10, 10))
+                depth = p.focal_px * float(rng.uniform(*p.place_neighbour_depth))
                 tb = box * p.learn_scale
                 for _try in range(30):
                     rx, ry = float(rng.uniform(-w / 2, w / 2)), float(rng.uniform(-0.3 * h, 0.35 * h))
@@ -883,9 +907,9 @@ class _CoilBuilder:
                     ix = max(0.0, min(tb[2], db[2]) - max(tb[0], db[0]))
                     iy = max(0.0, min(tb[3], db[3]) - max(tb[1], db[1]))
                     if ix * iy <= p.max_overlap * (tb[2] - tb[0]) * (tb[3] - tb[1]):
-                        others.append((dname, angle, ds, rx, ry, tilt))
+                        others.append((dname, angle, ds, rx, ry, depth, tilt))
                         break
-            self._places[name] = _Place(canvas, tuple(others))
+            self._places[name] = _Place(backdrop, table, edge, tuple(others), float(front_deg))
         return self._places[name]
 
     def shot(
@@ -914,7 +938,7 @@ class _CoilBuilder:
             cx = float(rng.uniform(lo_x, hi_x)) if hi_x > lo_x else w / 2
             cy = float(rng.uniform(lo_y, hi_y)) if hi_y > lo_y else h / 2
         if place is not None:
-            scene = self._at_place(place, cx, cy, scale / p.learn_scale)
+            scene = self._at_place(place, cx, cy, scale / p.learn_scale, float(angle))
             scene, centre = compose_scene(scene, img, mask, centre_px=(cx, cy), scale=scale)
             return _Shot(_camera(scene, rng, p, learning=learning), centre)
         scene = self._background(rng)
@@ -943,17 +967,39 @@ class _CoilBuilder:
         return _Shot(_camera(scene, rng, p, learning=learning), centre)
 
 
-    def _at_place(self, place: _Place, cx: float, cy: float, zoom: float) -> np.ndarray:
-        """The view of a place with the object's centre at (cx, cy): the backdrop shifted,
-        the neighbours at their places, ``zoom`` times nearer or further."""
+    def _at_place(
+        self, place: _Place, cx: float, cy: float, zoom: float, angle_deg: float
+    ) -> np.ndarray:
+        """The view of a place with the object (turned to ``angle_deg``) centred at (cx, cy),
+        ``zoom`` times nearer: the camera has orbited the object by the turn from its front,
+        so the backdrop and the table slide by their depth (parallax) and the neighbours move
+        around the object, turn with it and grow or shrink with their distance."""
         p = self.p
         w, h = p.width_px, p.height_px
-        x0, y0 = round(w - cx), round(h - cy)  # the canvas centre lands on (cx, cy)
-        scene = place.canvas[y0 : y0 + h, x0 : x0 + w].copy()
-        for dname, angle, ds, rx, ry, tilt in place.others:
-            dimg, dmask, _ = self._view(dname, angle)
-            scene, _ = compose_scene(scene, dimg, dmask, centre_px=(cx + zoom * rx, cy + zoom * ry),
-                                     scale=ds * zoom, angle_deg=tilt)  # fmt: skip
+        turn = math.radians((angle_deg - place.front_deg + 180.0) % 360.0 - 180.0)
+        ch, cw = place.backdrop.shape
+        y0 = round(ch / 2 - cy)
+        scene = np.empty((h, w), np.float32)
+        for img, depth, rows in (
+            (place.backdrop, p.place_backdrop_depth, slice(0, max(0, min(h, place.edge - y0)))),
+            (place.table, 0.3 * p.place_backdrop_depth, slice(max(0, min(h, place.edge - y0)), h)),
+        ):
+            x0 = round(cw / 2 - cx - self._shift_px(depth, turn))
+            scene[rows] = img[y0 + rows.start : y0 + rows.stop, x0 : x0 + w]
+        f = p.focal_px
+        c, s_ = math.cos(turn), math.sin(turn)
+        seen = []
+        for dname, angle, ds, rx, ry, depth, tilt in place.others:
+            x, z = rx * c + depth * s_, -rx * s_ + depth * c  # turned about the object
+            if f + z < 0.3 * f:
+                continue  # too near the camera to be seen whole
+            seen.append((z, dname, angle, ds, x, ry, tilt))
+        for z, dname, angle, ds, x, ry, tilt in sorted(seen, key=lambda t: -t[0]):  # far first
+            g = zoom * f / (f + z)
+            turned = int(round((angle + math.degrees(turn)) / 5) * 5) % 360
+            dimg, dmask, _ = self._view(dname, turned)
+            scene, _ = compose_scene(scene, dimg, dmask, centre_px=(cx + g * x, cy + g * ry),
+                                     scale=ds * g, angle_deg=tilt)  # fmt: skip
         return scene
 
 
@@ -1399,7 +1445,8 @@ def build_scenes(
                             if phase == "learn"
                             else test_angles[int(ig.integers(len(test_angles)))]
                         )
-                        place = builder.place(o.name, g_hang) if p.same_place else None
+                        front = float(np.degrees(np.angle(np.exp(1j * np.radians(learn_angles)).mean())))
+                        place = builder.place(o.name, g_hang, front) if p.same_place else None
                         shot = builder.shot(o.name, angle, ig, learning=phase == "learn", place=place)
                     else:
                         shot = builder.shot(o.name, ig, learning=phase == "learn", hang_rng=g_hang)
