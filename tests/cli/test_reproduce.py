@@ -45,14 +45,20 @@ def test_recognition_entry_builtin(tmp_path: Path, capsys: pytest.CaptureFixture
     assert main([*args, "--out", str(out), "--quiet", "--param", "same_hanging=false"]) == 0
     capsys.readouterr()
     assert json.loads((scenes / "scenes.json").read_text())["params"]["same_hanging"] is False
-    assert json.loads((out / "roman2017-fig8.json").read_text())["scene_params"]["same_hanging"] is False
+    assert (
+        json.loads((out / "roman2017-fig8.json").read_text())["scene_params"]["same_hanging"]
+        is False
+    )
 
 
 def test_population_entries_builtin_share_one_run(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     out = tmp_path / "p"
-    assert main(["reproduce", "paladyn2018-table3", "--kind", "builtin", "--out", str(out), "--quiet"]) == 0
+    assert (
+        main(["reproduce", "paladyn2018-table3", "--kind", "builtin", "--out", str(out), "--quiet"])
+        == 0
+    )
     printed = capsys.readouterr().out
     assert "Table 3" in printed and "78.4" in printed  # the seed's P beside ours
     doc = json.loads((out / "paladyn2018-table3.json").read_text())
@@ -62,15 +68,23 @@ def test_population_entries_builtin_share_one_run(
             doc["populations"][p]
         )
     folder = Path(doc["folder"])
-    assert (folder / "report.html").is_file() and len(list((folder / "robots").glob("*.json"))) == 16
+    assert (folder / "report.html").is_file() and len(
+        list((folder / "robots").glob("*.json"))
+    ) == 16
     # the other entries reuse the finished robots
-    assert main(["reproduce", "paladyn2018-fig19", "--kind", "builtin", "--out", str(out), "--quiet"]) == 0
+    assert (
+        main(["reproduce", "paladyn2018-fig19", "--kind", "builtin", "--out", str(out), "--quiet"])
+        == 0
+    )
     capsys.readouterr()
     fig = json.loads((out / "paladyn2018-fig19.json").read_text())
     assert fig["populations"] == doc["populations"]
     assert [Path(f).name for f in fig["figures"]] == ["fig_min_iterations.png"]
     assert "Fisher" not in (out / "paladyn2018-fig19.md").read_text()
-    assert main(["reproduce", "paladyn2018-mad", "--kind", "builtin", "--out", str(out), "--quiet"]) == 0
+    assert (
+        main(["reproduce", "paladyn2018-mad", "--kind", "builtin", "--out", str(out), "--quiet"])
+        == 0
+    )
     assert "Fisher's exact p" in capsys.readouterr().out
 
 

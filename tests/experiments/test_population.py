@@ -315,10 +315,14 @@ def test_corrupt_image_fails_before_any_robot_on_dask(study_dir, tmp_path, dask_
     raw = (img / "obj3.png").read_bytes()
     cut.write_bytes(raw[: len(raw) // 2])
     bad = study_dir / "lab_cut.csv"
-    bad.write_text((study_dir / "lab.csv").read_text().replace("img/obj3.png", "img/cut_for_dask.png"))
+    bad.write_text(
+        (study_dir / "lab.csv").read_text().replace("img/obj3.png", "img/cut_for_dask.png")
+    )
     data = ds.load_study(bad, study_dir / "museum.csv", study_dir / "tests.csv")
     with pytest.raises(BerensonError, match="cut_for_dask.png.*lab_cut.csv"):
-        pop.run_population(data, SMALL, spec=STANDIN, rng=0, scheduler=client, out_dir=tmp_path / "o")
+        pop.run_population(
+            data, SMALL, spec=STANDIN, rng=0, scheduler=client, out_dir=tmp_path / "o"
+        )
     assert not list((tmp_path / "o").glob("robots/*.json"))
 
 

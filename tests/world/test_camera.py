@@ -252,8 +252,10 @@ def _reference_paint(cam, img, cols, k, z, u, gain) -> None:
     vi = np.minimum((v * sc).astype(np.int64), sc - 1)
     ui = np.minimum((u[ci] * sc).astype(np.int64), sc - 1)
     idx = cam._lvl_off[lc] + (kc * sc + vi) * sc + ui
-    light = (cam._light * np.float32(gain))[kc] * cam._fall(z[ci]).astype(np.float32) * (
-        1.08 - 0.16 * v.astype(np.float32)
+    light = (
+        (cam._light * np.float32(gain))[kc]
+        * cam._fall(z[ci]).astype(np.float32)
+        * (1.08 - 0.16 * v.astype(np.float32))
     )
     img[rows, cols[ci]] = cam._tex[idx] * light
 

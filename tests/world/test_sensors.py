@@ -107,13 +107,17 @@ def test_segments_out_of_reach_change_no_reading() -> None:
     rng = np.random.default_rng(0)
     p = CLEAN
     for _ in range(200):
-        pose = Pose(float(rng.uniform(0.4, 39.6)), float(rng.uniform(0.4, 19.6)), float(rng.uniform(-3, 3)))
+        pose = Pose(
+            float(rng.uniform(0.4, 39.6)), float(rng.uniform(0.4, 19.6)), float(rng.uniform(-3, 3))
+        )
         scan = sen.scan(pose, segs, people)
         # the same rays, every segment
         th, c = pose.theta_rad, np.array([pose.x_m, pose.y_m])
         mount = sen._mount + th
         origins = np.empty((len(sen._beam), 2))
-        origins[: len(mount)] = c + p.body_radius_m * np.stack([np.cos(mount), np.sin(mount)], axis=1)
+        origins[: len(mount)] = c + p.body_radius_m * np.stack(
+            [np.cos(mount), np.sin(mount)], axis=1
+        )
         origins[len(mount) :] = c + p.laser_forward_m * np.array([math.cos(th), math.sin(th)])
         beam = sen._beam + th
         dirs = np.stack([np.cos(beam), np.sin(beam)], axis=1)

@@ -308,7 +308,11 @@ class Brain:
         ]
 
     def answer_models(
-        self, image: np.ndarray, *, n_points: int | None = None, models: Sequence[Model] = ("nm", "om")
+        self,
+        image: np.ndarray,
+        *,
+        n_points: int | None = None,
+        models: Sequence[Model] = ("nm", "om"),
     ) -> dict[str, Answer]:
         """Answers of several models from one perception of ``image`` (same views, votes)."""
         per = self._perceive(image, n_points)
@@ -346,7 +350,11 @@ class Brain:
         feeling = np.zeros(len(self.labels))
         if ok.any():
             feeling = np.bincount(per.ei[ok], minlength=len(self.labels)) / ok.sum()
-        votes = np.stack([self.code_x.to_px(per.cx), self.code_y.to_px(per.cy)], axis=1) if k else np.zeros((0, 2))
+        votes = (
+            np.stack([self.code_x.to_px(per.cx), self.code_y.to_px(per.cy)], axis=1)
+            if k
+            else np.zeros((0, 2))
+        )
         return Answer(
             label=label,
             label_index=e,
@@ -425,7 +433,9 @@ class Brain:
                 arrays = {k: z[k] for k in z.files}
         except ValueError as exc:
             if "pickle" in str(exc).lower():
-                raise BerensonError("carries pickled objects; refusing to load it", path=p) from None
+                raise BerensonError(
+                    "carries pickled objects; refusing to load it", path=p
+                ) from None
             raise BerensonError(f"not a brain file ({exc})", path=p) from None
         except (zipfile.BadZipFile, zlib.error, EOFError, OSError) as exc:
             raise BerensonError(f"truncated or not a brain file ({exc})", path=p) from None
@@ -454,7 +464,11 @@ class Brain:
             brain.saw.set_weights(arrays["saw_weights"])
             brain.saw.last_win_[:n] = arrays["saw_last_win"]
             brain.saw.step_ = int(arrays["saw_last_win"].max(initial=0))
-            for grp, key in ((brain.values, "value_weights"), (brain.theta_lx, "theta_lx"), (brain.theta_ly, "theta_ly")):
+            for grp, key in (
+                (brain.values, "value_weights"),
+                (brain.theta_lx, "theta_lx"),
+                (brain.theta_ly, "theta_ly"),
+            ):
                 a = arrays[key]
                 if a.shape != (n, grp.weights_.shape[1]):
                     raise ValueError(f"{key} has shape {a.shape}")

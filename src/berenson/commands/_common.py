@@ -21,7 +21,9 @@ def add_test_options(p: argparse.ArgumentParser) -> None:
     """``--tolerance``, ``--plots``."""
     p.add_argument("--tolerance", type=float, default=30.0, metavar="PX",
                    help="located if within this many pixels of the true centre (default 30)")  # fmt: skip
-    p.add_argument("--plots", metavar="DIR", help="write Figure 8, Figure 9 and example images here")
+    p.add_argument(
+        "--plots", metavar="DIR", help="write Figure 8, Figure 9 and example images here"
+    )
 
 
 def add_brain_options(p: argparse.ArgumentParser) -> None:
@@ -105,12 +107,16 @@ def print_summaries(summaries: list[dict], *, title: str) -> None:
         return "-" if v is None else f"{v:.1f} px"
 
     t.add_row("test images", *[str(s["n"]) for s in summaries])
-    t.add_row("label right", *[f"{pct(s['label_accuracy'])} ({s['label_count']})" for s in summaries])
+    t.add_row(
+        "label right", *[f"{pct(s['label_accuracy'])} ({s['label_count']})" for s in summaries]
+    )
     t.add_row(
         f"label right and within {summaries[0]['tolerance_px']:g} px",
         *[f"{pct(s['located_accuracy'])} ({s['located_count']})" for s in summaries],
     )
-    t.add_row("well located of recognised", *[pct(s["well_located_of_recognised"]) for s in summaries])
+    t.add_row(
+        "well located of recognised", *[pct(s["well_located_of_recognised"]) for s in summaries]
+    )
     t.add_row("position error mean", *[px(s["position_error_mean_px"]) for s in summaries])
     t.add_row("position error sd", *[px(s["position_error_sd_px"]) for s in summaries])
     t.add_row("test images / s", *[f"{s['test_images_per_s']:.0f}" for s in summaries])

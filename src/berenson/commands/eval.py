@@ -38,7 +38,9 @@ def run(args: argparse.Namespace) -> int:
     check_labels(test_rows, labels, args.test_csv)
     brain = learn_brain(learn_rows, args.learn_csv, params=brain_params(args), labels=labels,
                         rng=args.seed, progress=not args.quiet)  # fmt: skip
-    status = report(brain, test_rows, args, brain.params.model, source={"learn_csv": str(args.learn_csv)})
+    status = report(
+        brain, test_rows, args, brain.params.model, source={"learn_csv": str(args.learn_csv)}
+    )
     if args.output:  # only once the test set has been read and checked
         brain.save(args.output)
     return status

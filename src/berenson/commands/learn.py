@@ -42,7 +42,9 @@ def run(args: argparse.Namespace) -> int:
         "model": brain.params.model,
         "seed": args.seed,
     }
-    print(f"learned {len(rows)} images, {brain.n_neurons} neurons, values {', '.join(brain.labels)} -> {args.output}")
+    print(
+        f"learned {len(rows)} images, {brain.n_neurons} neurons, values {', '.join(brain.labels)} -> {args.output}"
+    )
     if args.json:
         write_json(args.json, info)
     return 0

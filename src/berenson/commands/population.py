@@ -135,7 +135,9 @@ def run(args: argparse.Namespace) -> int:
     runs: list[tuple[str, object, pop.PopulationParams, Path | None]] = [("", None, params, out)]
     if args.sweep:
         name, values = pop.parse_sweep(args.sweep)
-        runs = [(name, v, pv, folder) for v, pv, folder in pop.sweep_plan(params, name, values, out)]
+        runs = [
+            (name, v, pv, folder) for v, pv, folder in pop.sweep_plan(params, name, values, out)
+        ]
     summaries = []
     for name, value, pv, folder in runs:
         if folder is not None and args.fresh:

@@ -6,8 +6,10 @@ import argparse
 
 from berenson.commands._common import add_brain_options
 
-HELP = ("reproduce a table or figure of the papers (recognition: Paladyn sec. 5, RO-MAN Fig. 8-9, "
-        "Table II; population: Paladyn Tables 1, 3, 4, Figs. 18-19; survey: RO-MAN Table IV)")
+HELP = (
+    "reproduce a table or figure of the papers (recognition: Paladyn sec. 5, RO-MAN Fig. 8-9, "
+    "Table II; population: Paladyn Tables 1, 3, 4, Figs. 18-19; survey: RO-MAN Table IV)"
+)
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -18,14 +20,24 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--kind", action="append", choices=KINDS,
                    help="recognition: scene kind (repeatable; default: coil and paintings from the "
                         "shared data); population: builtin for the built-in study (default: the dev data)")  # fmt: skip
-    p.add_argument("--data", metavar="DIR", help="the dev data folder (default $BERENSON_DATA/dev or ../shared/data/dev)")
-    p.add_argument("--workers", type=int, default=1, help="population: local worker processes (default 1)")
+    p.add_argument(
+        "--data",
+        metavar="DIR",
+        help="the dev data folder (default $BERENSON_DATA/dev or ../shared/data/dev)",
+    )
+    p.add_argument(
+        "--workers", type=int, default=1, help="population: local worker processes (default 1)"
+    )
     p.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
                    help="recognition: a scene parameter (repeatable), e.g. same_hanging=false; "
                         "see berenson scenes")  # fmt: skip
-    p.add_argument("--out", metavar="DIR", default="out/reproduce", help="scenes, report and figures")
+    p.add_argument(
+        "--out", metavar="DIR", default="out/reproduce", help="scenes, report and figures"
+    )
     p.add_argument("--seed", type=int, default=0, help="seed of the scenes and the learning order")
-    p.add_argument("--test-per-object", type=int, default=100, help="test images per object (seeds: 100)")
+    p.add_argument(
+        "--test-per-object", type=int, default=100, help="test images per object (seeds: 100)"
+    )
     p.add_argument("--model", choices=("nm", "om"), default="nm", help=argparse.SUPPRESS)
     p.add_argument("--quiet", action="store_true", help="no progress bars")
     add_brain_options(p)
@@ -90,7 +102,9 @@ def _run_population(args: argparse.Namespace) -> int:
 
     kinds = set(args.kind or ["dev"])
     if len(kinds) > 1 or not kinds <= {"dev", "builtin"}:
-        raise BerensonError("the population entries take no --kind but builtin (default: the dev data)")
+        raise BerensonError(
+            "the population entries take no --kind but builtin (default: the dev data)"
+        )
     if args.workers < 1:
         raise BerensonError("--workers must be >= 1")
     out = Path(args.out)
@@ -102,7 +116,10 @@ def _run_population(args: argparse.Namespace) -> int:
     for title, header, rows in population_tables(args.entry, summary):
         t = Table(title=f"{args.entry}: {title}")
         for col in header:
-            t.add_column(_short(col), justify="left" if col in ("measure", "comparison", "robot", "role") else "right")
+            t.add_column(
+                _short(col),
+                justify="left" if col in ("measure", "comparison", "robot", "role") else "right",
+            )
         for row in rows:
             t.add_row(*[c if isinstance(c, str) else format_number(c) for c in row])
         console.print(t)

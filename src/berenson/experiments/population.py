@@ -289,7 +289,9 @@ def _fingerprint(
 
 
 def _is_brain(robot: Robot) -> bool:
-    return all(hasattr(robot, a) for a in ("learn_views", "frontend", "view_labels", "answer_views"))
+    return all(
+        hasattr(robot, a) for a in ("learn_views", "frontend", "view_labels", "answer_views")
+    )
 
 
 # Views computed once for a whole run and shared by the workers (installed before the
@@ -695,9 +697,7 @@ def _dask(
         # The images are checked on the cluster (which is what reads them), before any robot:
         # each robot task waits for every check.
         for refs, where in check_refs if todo else ():
-            parts += client.map(
-                _check_task, _chunks(refs, 2 * n_workers), where=where, pure=False
-            )
+            parts += client.map(_check_task, _chunks(refs, 2 * n_workers), where=where, pure=False)
         futs = {}
         for p in todo:
             f = client.submit(

@@ -75,7 +75,8 @@ def markdown_table(header: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
     """A markdown table; numbers printed with one decimal (integers as they are)."""
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     lines += [
-        "| " + " | ".join(format_number(c) if not isinstance(c, str) else c for c in r) + " |" for r in rows
+        "| " + " | ".join(format_number(c) if not isinstance(c, str) else c for c in r) + " |"
+        for r in rows
     ]
     return "\n".join(lines) + "\n"
 

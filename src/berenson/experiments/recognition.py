@@ -144,9 +144,13 @@ def evaluate(
     fp = brain.params.frontend
     results: dict[str, list[ImageResult]] = {m: [] for m in models}
     examples: list[tuple[np.ndarray, Row, dict]] = []
-    ex_idx = set(np.linspace(0, len(rows) - 1, n_examples).astype(int).tolist()) if n_examples else set()
+    ex_idx = (
+        set(np.linspace(0, len(rows) - 1, n_examples).astype(int).tolist()) if n_examples else set()
+    )
     t0 = time.perf_counter()
-    for k, (r, img) in enumerate(zip(track(rows, "testing", enabled=progress), images, strict=True)):
+    for k, (r, img) in enumerate(
+        zip(track(rows, "testing", enabled=progress), images, strict=True)
+    ):
         answers = brain.answer_models(img, models=models)
         h, w = img.shape[:2]
         sx, sy = fp.width_px / w, fp.height_px / h
@@ -189,7 +193,9 @@ def eval_sets(
     test_rows = read_annotations(test_csv, require_centre=True)
     labs = tuple(labels) if labels else infer_labels(learn_rows)
     check_labels(test_rows, labs, test_csv)
-    brain = learn_brain(learn_rows, learn_csv, params=params, labels=labs, rng=rng, progress=progress)
+    brain = learn_brain(
+        learn_rows, learn_csv, params=params, labels=labs, rng=rng, progress=progress
+    )
     ev = evaluate(brain, test_rows, test_csv, models=models, tolerance_px=tolerance_px,
                   progress=progress, n_examples=n_examples)  # fmt: skip
     return brain, ev

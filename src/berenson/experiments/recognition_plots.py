@@ -79,5 +79,7 @@ def write_plots(ev: Evaluation, out_dir: str | Path) -> list[Path]:
     model = "nm" if "nm" in ev.results else next(iter(ev.results))
     for i, (img, row, answers) in enumerate(ev.examples):
         tx, ty = row.x * 320 / img.shape[1], row.y * 240 / img.shape[0]
-        paths.append(example_image(img, answers[model], (tx, ty), row.label, out / f"example_{i:02d}.png"))
+        paths.append(
+            example_image(img, answers[model], (tx, ty), row.label, out / f"example_{i:02d}.png")
+        )
     return paths

@@ -202,7 +202,9 @@ def population_data(kind: str, data_dir: Path | None = None):
         return dev_study(data_dir)
     if kind == "builtin":
         return shipped_study("builtin")
-    raise BerensonError(f"the population entries run on the dev data or --kind builtin, not {kind!r}")
+    raise BerensonError(
+        f"the population entries run on the dev data or --kind builtin, not {kind!r}"
+    )
 
 
 def run_population_entry(
@@ -236,17 +238,34 @@ def population_tables(entry: str, summary: dict) -> list[tuple[str, list[str], l
     header, rows = summary_rows(summary)
     cap = summary["cap"]
     n = summary["n_test_images"]
-    t3 = (f"Table 3: iterations of matching ({n} test images, cap {cap})", header,
-          [r for r in rows if r[0] not in ("Success (images where a robot matches)", "Fails")])
-    t4 = (f"Table 4: test images where a robot matches ({n} test images)", header,
-          [r for r in rows if r[0] in ("eps1", "Success (images where a robot matches)", "Fails")])
+    t3 = (
+        f"Table 3: iterations of matching ({n} test images, cap {cap})",
+        header,
+        [r for r in rows if r[0] not in ("Success (images where a robot matches)", "Fails")],
+    )
+    t4 = (
+        f"Table 4: test images where a robot matches ({n} test images)",
+        header,
+        [r for r in rows if r[0] in ("eps1", "Success (images where a robot matches)", "Fails")],
+    )
     t1h, t1r = table1_rows(summary)
-    t1 = ("Table 1: recognition before and after the second learning "
-          "(seed: ~94 % lab before, >= 80 % museum learned, ~94 % lab after)", t1h, t1r)
+    t1 = (
+        "Table 1: recognition before and after the second learning "
+        "(seed: ~94 % lab before, >= 80 % museum learned, ~94 % lab after)",
+        t1h,
+        t1r,
+    )
     mh, mr = mad_rows(summary)
     mad = ("Section 6.3.2: per-image MAD of P1 vs P2, Fisher's exact test", mh, mr)
-    fig = ("Figures 18-19: the per-population bars (mean, deviation, mean of minimum)", header,
-           [r for r in rows if r[0] in ("Mean of iterations", "Deviation", "Mean of min of iterations")])
+    fig = (
+        "Figures 18-19: the per-population bars (mean, deviation, mean of minimum)",
+        header,
+        [
+            r
+            for r in rows
+            if r[0] in ("Mean of iterations", "Deviation", "Mean of min of iterations")
+        ],
+    )
     return {
         "paladyn2018-population": [t1, t3, t4, mad],
         "paladyn2018-table1": [t1],
@@ -290,5 +309,7 @@ def run_survey_entry(entry: str, out_dir: Path) -> tuple[dict, str]:
     result = analyse_survey(read_answers(EXAMPLE))
     md = table4_markdown(result, seed=True)
     write_text(out_dir / f"{entry}.md", f"# Reproduction: {entry}\n\n{ENTRIES[entry]}\n\n{md}")
-    write_json(out_dir / f"{entry}.json", {"entry": entry, "answers": str(EXAMPLE), **clean_json(result)})
+    write_json(
+        out_dir / f"{entry}.json", {"entry": entry, "answers": str(EXAMPLE), **clean_json(result)}
+    )
     return result, md

@@ -902,7 +902,10 @@ class _CoilBuilder:
                 depth = p.focal_px * float(rng.uniform(*p.place_neighbour_depth))
                 tb = box * p.learn_scale
                 for _try in range(30):
-                    rx, ry = float(rng.uniform(-w / 2, w / 2)), float(rng.uniform(-0.3 * h, 0.35 * h))
+                    rx, ry = (
+                        float(rng.uniform(-w / 2, w / 2)),
+                        float(rng.uniform(-0.3 * h, 0.35 * h)),
+                    )
                     db = dbox * ds + np.array([rx, ry, rx, ry])
                     ix = max(0.0, min(tb[2], db[2]) - max(tb[0], db[0]))
                     iy = max(0.0, min(tb[3], db[3]) - max(tb[1], db[1]))
@@ -965,7 +968,6 @@ class _CoilBuilder:
                     break
         scene, centre = compose_scene(scene, img, mask, centre_px=(cx, cy), scale=scale)
         return _Shot(_camera(scene, rng, p, learning=learning), centre)
-
 
     def _at_place(
         self, place: _Place, cx: float, cy: float, zoom: float, angle_deg: float
@@ -1445,9 +1447,13 @@ def build_scenes(
                             if phase == "learn"
                             else test_angles[int(ig.integers(len(test_angles)))]
                         )
-                        front = float(np.degrees(np.angle(np.exp(1j * np.radians(learn_angles)).mean())))
+                        front = float(
+                            np.degrees(np.angle(np.exp(1j * np.radians(learn_angles)).mean()))
+                        )
                         place = builder.place(o.name, g_hang, front) if p.same_place else None
-                        shot = builder.shot(o.name, angle, ig, learning=phase == "learn", place=place)
+                        shot = builder.shot(
+                            o.name, angle, ig, learning=phase == "learn", place=place
+                        )
                     else:
                         shot = builder.shot(o.name, ig, learning=phase == "learn", hang_rng=g_hang)
                     rel = f"{phase}/{o.name}_{k:03d}.png"

@@ -51,14 +51,14 @@ class LMSParams:
         if not 0.0 < self.eps <= 1.0:
             raise ValueError(f"eps must be in (0, 1], got {self.eps}")
         if self.neutral_index is not None and not 0 <= self.neutral_index < self.n_out:
-            raise ValueError(f"neutral_index must be in [0, {self.n_out}), got {self.neutral_index}")
+            raise ValueError(
+                f"neutral_index must be in [0, {self.n_out}), got {self.neutral_index}"
+            )
         if not 0.0 <= self.neutral_factor <= 1.0:
             raise ValueError(f"neutral_factor must be in [0, 1], got {self.neutral_factor}")
 
 
-def lms_update(
-    weights: np.ndarray, vf: np.ndarray, target: np.ndarray, eps: float
-) -> np.ndarray:
+def lms_update(weights: np.ndarray, vf: np.ndarray, target: np.ndarray, eps: float) -> np.ndarray:
     """One Widrow-Hoff step, returned as a new array: ``W + eps * VF (target - W^T VF)``.
 
     ``weights`` is ``(n_in, n_out)``, ``vf`` ``(n_in,)``, ``target`` ``(n_out,)``.

@@ -173,8 +173,12 @@ class FrontEnd:
     def saliency(self, grad: np.ndarray) -> np.ndarray:
         """DoG of the gradient image (centre sigma1 minus surround sigma2), rectified."""
         p = self.params
-        c = cv2.GaussianBlur(grad, _ksize(p.dog_sigma1_px), p.dog_sigma1_px, borderType=cv2.BORDER_REFLECT)
-        s = cv2.GaussianBlur(grad, _ksize(p.dog_sigma2_px), p.dog_sigma2_px, borderType=cv2.BORDER_REFLECT)
+        c = cv2.GaussianBlur(
+            grad, _ksize(p.dog_sigma1_px), p.dog_sigma1_px, borderType=cv2.BORDER_REFLECT
+        )
+        s = cv2.GaussianBlur(
+            grad, _ksize(p.dog_sigma2_px), p.dog_sigma2_px, borderType=cv2.BORDER_REFLECT
+        )
         np.subtract(c, s, out=c)
         return np.maximum(c, 0.0, out=c)
 
@@ -241,7 +245,9 @@ class FrontEnd:
         span = np.where(hi - lo > 1e-6, hi - lo, 1.0)
         return ((v - lo) / span).astype(np.float32)
 
-    def extract(self, image: np.ndarray, *, n_points: int | None = None, learning: bool = False) -> Views:
+    def extract(
+        self, image: np.ndarray, *, n_points: int | None = None, learning: bool = False
+    ) -> Views:
         """Focus points and log-polar views of one image.
 
         Parameters
