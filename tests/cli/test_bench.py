@@ -2,31 +2,19 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import sys
-
-import pytest
 
 from berenson.cli import main
 
 
-def _need_vision_bench() -> None:
-    if importlib.util.find_spec("berenson.bench.vision") is None:
-        pytest.skip(
-            "berenson.bench.vision is not written yet (listed in bench.AREAS; the lead's part)"
-        )
-
-
 def test_list_shows_vision(capsys):
-    _need_vision_bench()
     assert main(["bench", "--list"]) == 0
     assert "vision" in capsys.readouterr().out.split()
 
 
 def test_quick_vision_bench_json(tmp_path, capsys, monkeypatch):
     """Without artlib (hidden here: its FuzzyART takes minutes even in --quick)."""
-    _need_vision_bench()
     monkeypatch.setitem(sys.modules, "artlib", None)
     out = tmp_path / "bench.json"
     assert main(["bench", "--quick", "--only", "vision", "--json", str(out)]) == 0
@@ -34,13 +22,14 @@ def test_quick_vision_bench_json(tmp_path, capsys, monkeypatch):
     for key in ("frames_per_s", "saw_learn_per_s"):
         assert isinstance(d[key], int | float) and d[key] > 0, key
         assert d["vision"][key] == d[key]
+    assert d["vision"]["opencv_floor_frames_per_s"] > 0
+    assert 0 < d["vision"]["opencv_share_of_frame"]
     assert "machine" in d
     assert "artlib_fuzzyart_learn_per_s" not in d and "artlib" in d
     assert "frames_per_s" in capsys.readouterr().out
 
 
 def test_unknown_benchmark_is_a_one_line_error(capsys):
-    _need_vision_bench()
     assert main(["bench", "--only", "no-such-bench"]) == 2
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and "no-such-bench" in err

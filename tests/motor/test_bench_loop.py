@@ -15,5 +15,10 @@ def test_loop_bench_quick() -> None:
         "motor_tick_ms",
         "brain_answer_ms",
         "camera_ms",
+        "opencv_floor_frame_ms",
+        "realtime_factor_ceiling",
+        "realtime_factor_ceiling_with_camera",
     ):
         assert isinstance(figs[key], int | float) and figs[key] > 0, key
+    # the camera's frames only lower the ceiling
+    assert figs["realtime_factor_ceiling_with_camera"] <= figs["realtime_factor_ceiling"]

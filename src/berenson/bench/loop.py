@@ -97,6 +97,18 @@ def _bench_loop(quick: bool, museum, visit_s: float) -> dict[str, float | int | 
     for _ in range(m):
         brain.answer(img)
     out["brain_answer_ms"] = round(1000 * (time.process_time() - c0) / m, 3)
+    # The ceiling at the seeds' rates: 15 vision frames of the OpenCV calls alone (nothing
+    # else of the brain, no camera) plus 10 motor ticks of the motor loop and world as they are.
+    from berenson.bench.vision import opencv_floor_per_s
+
+    floor = opencv_floor_per_s(brain, [img], min_time_s=0.2 if quick else 1.0)
+    motor_s = cpu / n  # per motor tick (0.1 simulated s)
+    out["opencv_floor_frame_ms"] = round(1000 / floor, 3)
+    out["realtime_factor_ceiling"] = round(1.0 / (15.0 / floor + 10.0 * motor_s), 1)
+    cam_s = out["camera_ms"] / 1000.0
+    out["realtime_factor_ceiling_with_camera"] = round(
+        1.0 / (15.0 * (1.0 / floor + cam_s) + 10.0 * motor_s), 1
+    )
     base = _baseline_s()
     out["baseline_s"] = round(base, 4)
     out["motor_tick_vs_baseline"] = round((tick_cpu / n) / base, 4)

@@ -60,9 +60,55 @@ def _views(frames: list[np.ndarray], n: int) -> np.ndarray:
     return np.concatenate(out)[:n]
 
 
+def opencv_floor_per_s(brain, frames: list[np.ndarray], *, min_time_s: float = 0.5) -> float:
+    """Frames/s of the OpenCV calls alone that the model prescribes per frame: two Sobel
+    filters, the DoG's two Gaussian blurs, the 3x3 dilation of the local-maximum test, the
+    views' blur and log-polar remap, and the SAW's L1 search of 15 views in 500 neurons.
+
+    A ceiling for the per-frame loop: everything else (numpy, Python) costs nothing there.
+    """
+    from berenson.neural.saw import _quantise
+    from berenson.vision.frontend import _ksize
+
+    fe = brain.frontend
+    p = fe.params
+    prepared = []
+    for img in frames:
+        frame, _ = fe.prepare(img)
+        grad = fe.gradient(frame)
+        pts, _ = fe.focus_points(fe.saliency(grad), p.n_test)
+        dx, dy = fe._offsets
+        mapx = (pts[:, 0:1].astype(np.float32) + dx[None, :]).astype(np.float32)
+        mapy = (pts[:, 1:2].astype(np.float32) + dy[None, :]).astype(np.float32)
+        q = _quantise(fe.local_views(frame, pts))
+        prepared.append((frame, grad, mapx, mapy, q))
+    w8 = brain.saw._w8[: brain.saw.n_used]
+    k1, k2 = _ksize(p.dog_sigma1_px), _ksize(p.dog_sigma2_px)
+    kernel = np.ones((3, 3), np.uint8)
+    i = [0]
+
+    def calls() -> None:
+        frame, grad, mapx, mapy, q = prepared[i[0] % len(prepared)]
+        i[0] += 1
+        cv2.Sobel(frame, cv2.CV_32F, 1, 0, ksize=3)
+        cv2.Sobel(frame, cv2.CV_32F, 0, 1, ksize=3)
+        c = cv2.GaussianBlur(grad, k1, p.dog_sigma1_px, borderType=cv2.BORDER_REFLECT)
+        cv2.GaussianBlur(grad, k2, p.dog_sigma2_px, borderType=cv2.BORDER_REFLECT)
+        cv2.dilate(c, kernel)
+        src = cv2.GaussianBlur(frame, (0, 0), p.view_blur_px) if p.view_blur_px > 0 else frame
+        cv2.remap(src, mapx, mapy, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REFLECT)
+        cv2.batchDistance(q, w8, cv2.CV_32S, normType=cv2.NORM_L1, K=3)
+
+    return rate(calls, min_time_s=min_time_s)
+
+
 @register("vision")
 def bench_vision(quick: bool) -> dict[str, float | int | str]:
-    """frames/s of the per-frame loop (15 points, 500 neurons, one core) and SAW learning speed."""
+    """frames/s of the per-frame loop (15 points, 500 neurons, one core) and SAW learning speed.
+
+    ``opencv_floor_frames_per_s`` is the rate of the frame's prescribed OpenCV calls alone
+    (:func:`opencv_floor_per_s`), ``opencv_share_of_frame`` their share of the frame's time.
+    """
     from berenson.neural.saw import SAW, SAWParams
     from berenson.vision import FrontEnd
 
@@ -86,6 +132,7 @@ def bench_vision(quick: bool) -> dict[str, float | int | str]:
     try:
         fps = rate(frame_loop, min_time_s=min_t)
         fe_fps = rate(front_only, min_time_s=min_t)
+        floor_fps = opencv_floor_per_s(brain, frames, min_time_s=min_t)
     finally:
         cv2.setNumThreads(threads)
 
@@ -102,6 +149,8 @@ def bench_vision(quick: bool) -> dict[str, float | int | str]:
         "opencv_threads": threads,
         "frontend_frames_per_s": fe_fps,
         "what_where_share_of_frame": 1.0 - fps / fe_fps if fe_fps > 0 else 0.0,
+        "opencv_floor_frames_per_s": floor_fps,
+        "opencv_share_of_frame": fps / floor_fps if floor_fps > 0 else 0.0,
         "saw_learn_per_s": saw_rate,
         "saw_neurons_after_learning": saw.n_used,
         "saw_learn_views": n_views,
