@@ -3,7 +3,9 @@
 ``population``: the seeds' protocol size (16 robots, about 1150 learning images, 106 test
 images of 200 focus points) timed with two local worker processes, then on a Dask
 LocalCluster with one and with two workers (the speed-up). Without the shared dev data (and
-with ``quick``) it runs the built-in study instead, smaller.
+with ``quick``) it runs the built-in study instead, smaller. ``machine_two_process_speedup``
+is what two processes gain on a fixed numpy workload here (2.0 on two free cores): the
+ceiling of ``dask_speedup_1_to_2`` on this machine at this moment.
 """
 
 from __future__ import annotations
@@ -25,6 +27,28 @@ def _baseline_s(loops: int = 20) -> float:
     for _ in range(loops):
         np.abs(x[:, None, :] - w[None, :, :]).mean(axis=2).argmin(axis=1)
     return time.perf_counter() - t0
+
+
+def _baseline_in_process(loops: int) -> float:
+    import os
+
+    for k, v in _ONE_THREAD.items():
+        os.environ.setdefault(k, v)
+    return _baseline_s(loops)
+
+
+def machine_two_process_speedup(loops: int = 20) -> float:
+    """How much faster two processes do two baseline workloads than one process does one
+    after the other (2.0 = two independent cores): the ceiling of a two-worker speed-up here."""
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    ctx = mp.get_context("spawn")
+    with ProcessPoolExecutor(2, mp_context=ctx) as ex:
+        list(ex.map(_baseline_in_process, [1, 1]))  # both workers started
+        alone = ex.submit(_baseline_in_process, loops).result()
+        both = list(ex.map(_baseline_in_process, [loops, loops]))
+    return 2.0 * alone / max(both)
 
 
 _ONE_THREAD = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
@@ -106,5 +130,6 @@ def bench_population(quick: bool) -> dict[str, float | int | str]:
     out["dask_1_worker_s"] = round(times[1], 2)
     out["dask_2_workers_s"] = round(times[2], 2)
     out["dask_speedup_1_to_2"] = round(times[1] / times[2], 2)
+    out["machine_two_process_speedup"] = round(machine_two_process_speedup(4 if quick else 20), 2)
     out["dask_workers"] = "threads" if quick else "processes"
     return out
