@@ -72,3 +72,41 @@ def test_servo_command_clamped_to_limits() -> None:
 def test_params_validated(kw: dict, field: str) -> None:
     with pytest.raises(ValueError, match=field):
         HeadParams(**kw)
+
+
+def test_doubt_cue_over_the_expression() -> None:
+    from berenson.body.head import DOUBT
+
+    joy = np.array([1.0, 0.0, 0.0, 0.0])
+    shown, hidden = Head(HeadParams(show_doubt=True)), Head(HeadParams())
+    changed = [shown.update(joy, 0.1, ambiguity=1.0) for _ in range(40)]
+    for _ in range(40):
+        hidden.update(joy, 0.1, ambiguity=1.0)
+    assert shown.expression == hidden.expression == "joy"
+    assert shown.doubtful and hidden.doubtful  # measured either way, shown only if asked
+    assert any(changed)
+    cue = shown.positions_us() - hidden.positions_us()
+    assert np.allclose(cue, shown.params.doubt_us * DOUBT)
+    cmd_s, cmd_h = shown.servo_command(), hidden.servo_command()
+    assert [cmd_s[c] - cmd_h[c] for c in range(9)] == [250, 250, -250, -250, 0, 0, 0, 0, 0]
+    # the cue fades out smoothly once the views are clear again
+    shown.update(joy, 0.1, ambiguity=0.0)
+    for _ in range(40):
+        shown.update(joy, 0.1, ambiguity=0.0)
+    assert not shown.doubtful
+    assert np.allclose(shown.positions_us(), pose_us("joy"))
+
+
+def test_doubt_cue_is_clamped_to_the_servo_limits() -> None:
+    h = Head(HeadParams(show_doubt=True, doubt_us=500, max_us=1900))
+    for _ in range(40):
+        h.update(np.array([0.0, 0.0, 0.0, 1.0]), 0.1, ambiguity=1.0)  # surprise: brows 1950
+    assert h.expression == "surprise" and max(h.servo_command().values()) <= 1900
+    assert h.positions_us().max() <= 1900
+
+
+@pytest.mark.parametrize(("kw", "msg"), [({"doubt_threshold": 0.0}, "doubt_threshold"),
+                                         ({"doubt_us": 900}, "doubt_us")])  # fmt: skip
+def test_doubt_params_validated(kw, msg) -> None:
+    with pytest.raises(ValueError, match=msg):
+        HeadParams(**kw)

@@ -37,7 +37,8 @@ def test_defaults_follow_the_seeds():
 
 @pytest.mark.parametrize("kw,field", [({"model": "xm"}, "model"), ({"eps1": 0.0}, "eps1"),
                                       ({"neutral_factor": 2.0}, "neutral_factor"),
-                                      ({"value_readout": "max"}, "value_readout")])  # fmt: skip
+                                      ({"value_readout": "max"}, "value_readout"),
+                                      ({"ambiguity_margin": -0.1}, "ambiguity_margin")])  # fmt: skip
 def test_params_validated(kw, field):
     with pytest.raises(ValueError, match=field):
         BrainParams(**kw)
@@ -278,3 +279,48 @@ def test_theta_l_stores_the_learned_position(centre):
     assert len(same) >= 3 and np.all(a.neurons[same] >= 0)
     truth = np.array(centre or (160.0, 120.0))
     assert np.all(np.abs(a.votes[same] - truth) <= NEURON_PX)
+
+
+def _two_neuron_brain(offset: float, values: tuple[int, int], margin: float = 0.01) -> Brain:
+    """A brain whose SAW holds a view ``p`` (all 0.5) and ``p + offset``, with the given values."""
+    b = Brain(BrainParams(ambiguity_margin=margin))
+    n = b.saw.params.n_inputs
+    b.saw.set_weights(np.stack([np.full(n, 0.5), np.full(n, 0.5 + offset)]).astype(np.float32))
+    for j, e in enumerate(values):
+        b.values.weights_[j] = 0.0
+        b.values.weights_[j, e] = 1.0
+    return b
+
+
+def _one_view():
+    from berenson.vision.frontend import Views
+
+    n = BrainParams().saw.n_inputs
+    return Views(points=np.array([[160.0, 120.0]]), saliency=np.ones(1),
+                 views=np.full((1, n), 0.5, np.float32), scale=np.ones(2))  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("offset", "values", "margin", "expected"),
+    [
+        (0.004, (0, 1), 0.01, True),  # runner-up 0.996 vs 1.0, another value: ambiguous
+        (0.004, (0, 0), 0.01, False),  # the same value: nothing to doubt
+        (0.004, (0, 1), 0.001, False),  # outside the margin
+        (0.1, (0, 1), 0.2, True),  # net 0.9: still above the test vigilance 0.78
+        (0.3, (0, 1), 0.5, False),  # runner-up net 0.7: below the vigilance, not recognised
+    ],
+)
+def test_view_ambiguity_known_answers(offset, values, margin, expected) -> None:
+    b = _two_neuron_brain(offset, values, margin)
+    ans = b.answer_views(_one_view())
+    assert ans.neurons.tolist() == [0] and ans.point_labels.tolist() == [values[0]]
+    assert ans.ambiguous.tolist() == [expected]
+    assert ans.ambiguity == (1.0 if expected else 0.0)
+
+
+def test_ambiguity_leaves_the_answer_alone() -> None:
+    a = _two_neuron_brain(0.004, (0, 1), 0.01).answer_views(_one_view())
+    c = _two_neuron_brain(0.004, (0, 1), 0.0).answer_views(_one_view())
+    assert a.ambiguity == 1.0 and c.ambiguity == 0.0
+    assert a.label == c.label and a.position == c.position
+    assert np.array_equal(a.competition, c.competition)

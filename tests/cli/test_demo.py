@@ -76,3 +76,14 @@ def test_demo_without_a_behaviour(tmp_path, capsys) -> None:
     s = json.loads((out / "summary.json").read_text())
     assert s["behaviours_off"] == ["appreciation", "route"]
     assert "behaviours_off" in (out / "index.html").read_text()
+
+
+def test_demo_show_doubt(tmp_path, capsys) -> None:
+    out = tmp_path / "doubt"
+    rc = main(["demo", "--minutes", "0.2", "--vision-hz", "5", "--quiet", "--show-doubt",
+               "--out", str(out)])  # fmt: skip
+    assert rc == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert s["show_doubt"] is True and 0 <= s["doubt_frames"] <= s["agreement_frames"]
+    assert "expression_agreement_clear" in s and "expression_agreement_doubtful" in s
+    assert "doubt shown in" in capsys.readouterr().out

@@ -49,6 +49,10 @@ def test_visit_runs_and_reports_the_metrics(result) -> None:
     assert len(result.snapshots) == 2
     assert result.timeline["activity"].shape[1] == 72
     assert s["head"] == "simulated"
+    # the face's doubt is measured even when it is not shown
+    assert s["show_doubt"] is False and 0 <= s["doubt_frames"] <= s["agreement_frames"]
+    if s["agreement_frames"] > s["doubt_frames"]:
+        assert 0.0 <= s["expression_agreement_clear"] <= 1.0
 
 
 def test_same_seed_same_visit(museum, result) -> None:

@@ -328,3 +328,19 @@ def test_redundant_table_stays_exact_under_learning():
     x = rng.random(16, dtype=np.float32)
     assert c.learn(x).winner == s.learn(x).winner
     np.testing.assert_array_equal(c.weights_, s.weights_)
+
+
+def test_nearest_two_known_answer() -> None:
+    saw = SAW(SAWParams(n_inputs=4, n_max=5))
+    saw.set_weights(np.array([[0.0, 0, 0, 0], [1.0, 1, 1, 1], [0.2, 0.2, 0.2, 0.2]], np.float32))
+    x = np.array([[0.1, 0.1, 0.1, 0.1], [0.9, 0.9, 0.9, 0.9]], np.float32)
+    win, net, second, net2 = saw.nearest_two(x)
+    # the first is 0.1 from neuron 0 and from neuron 2 (tie: the lower index wins)
+    assert win.tolist() == [0, 1] and second.tolist() == [2, 2]
+    assert np.allclose(net, [0.9, 0.9]) and np.allclose(net2, [0.9, 0.3])
+    w1, n1 = saw.nearest(x)  # the same winner as nearest()
+    assert np.array_equal(w1, win) and np.array_equal(n1, net)
+    one = SAW(SAWParams(n_inputs=4, n_max=5))
+    one.set_weights(np.zeros((1, 4), np.float32))
+    assert one.nearest_two(x)[2].tolist() == [-1, -1]
+    assert SAW(SAWParams(n_inputs=4, n_max=5)).nearest_two(x)[0].tolist() == [-1, -1]

@@ -57,6 +57,9 @@ class HeadParams:
     transition_s : duration of a move from one pose to the next.
     feeling_tau_s : time constant of the feeling integration.
     threshold : integrated strength a value needs to show (below it: neutral).
+    show_doubt : show when the views are ambiguous (the seeds' future work): while the
+        integrated ambiguity (share of ambiguous views, same time constant) is at least
+        ``doubt_threshold``, the brows go asymmetric by ``doubt_us`` over the expression.
     """
 
     channels: tuple[int, ...] = tuple(range(9))
@@ -65,6 +68,9 @@ class HeadParams:
     transition_s: float = 0.6
     feeling_tau_s: float = 1.0
     threshold: float = 0.35
+    show_doubt: bool = False
+    doubt_threshold: float = 0.15
+    doubt_us: int = 250
 
     def __post_init__(self) -> None:
         if len(self.channels) != len(DOFS):
@@ -80,6 +86,14 @@ class HeadParams:
                 raise ValueError(f"{name} must be > 0")
         if not 0 <= self.threshold <= 1:
             raise ValueError("threshold must be in [0, 1]")
+        if not 0 < self.doubt_threshold <= 1:
+            raise ValueError("doubt_threshold must be in (0, 1]")
+        if not 0 <= self.doubt_us <= 500:
+            raise ValueError("doubt_us must be in [0, 500]")
+
+
+#: The doubt cue added over any expression (x doubt_us): one brow up, the other down.
+DOUBT = np.array((1.0, 1.0, -1.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0))
 
 
 def pose_us(expression: str) -> np.ndarray:
@@ -107,6 +121,10 @@ class Head:
     _to: np.ndarray = field(default=None, repr=False)  # type: ignore[assignment]
     _t_start: float = 0.0
     _t: float = 0.0
+    doubt: float = 0.0  # integrated ambiguity
+    doubtful: bool = False  # the doubt level is at its threshold (shown if show_doubt)
+    _doubt_from: float = 0.0
+    _doubt_t0: float = 0.0
 
     def __post_init__(self) -> None:
         if self.feeling is None:
@@ -124,8 +142,11 @@ class Head:
         self.expression = expression
         return True
 
-    def update(self, feeling: np.ndarray | None, dt_s: float) -> bool:
-        """Integrate one feeling vector over ``dt_s`` (None: no new view); True if the face changes."""
+    def update(
+        self, feeling: np.ndarray | None, dt_s: float, *, ambiguity: float | None = None
+    ) -> bool:
+        """Integrate one feeling vector over ``dt_s`` (None: no new view) and the views'
+        ambiguity (share of ambiguous views; None: none); True if the face changes."""
         p = self.params
         self._t += dt_s
         k = 1.0 - math.exp(-dt_s / p.feeling_tau_s)
@@ -133,9 +154,25 @@ class Head:
             np.zeros_like(self.feeling) if feeling is None else np.asarray(feeling, dtype=float)
         )
         self.feeling += k * (target - self.feeling)
+        self.doubt += k * ((0.0 if ambiguity is None else float(ambiguity)) - self.doubt)
+        doubtful = self.doubt >= p.doubt_threshold
+        cue = False
+        if doubtful != self.doubtful:
+            self._doubt_from = self._doubt_weight()
+            self._doubt_t0 = self._t
+            self.doubtful = doubtful
+            cue = p.show_doubt
         i = int(np.argmax(self.feeling))
         value = self.labels[i] if self.feeling[i] >= p.threshold else "neutral"
-        return self.set_expression(VALUE_TO_EXPRESSION.get(value, "neutral"))
+        return self.set_expression(VALUE_TO_EXPRESSION.get(value, "neutral")) or cue
+
+    def _doubt_weight(self) -> float:
+        """How much of the doubt cue is shown now (0..1, on its way in or out)."""
+        if not self.params.show_doubt:
+            return 0.0
+        s = smoothstep((self._t - self._doubt_t0) / self.params.transition_s)
+        to = 1.0 if self.doubtful else 0.0
+        return self._doubt_from + (to - self._doubt_from) * s
 
     @property
     def value(self) -> str:
@@ -146,11 +183,16 @@ class Head:
         """Servo pulses now (on the way along the current move), clamped to the limits."""
         s = smoothstep((self._t - self._t_start) / self.params.transition_s)
         pos = self._from + (self._to - self._from) * s
+        if self.params.show_doubt:
+            pos = pos + self._doubt_weight() * self.params.doubt_us * DOUBT
         return np.clip(pos, self.params.min_us, self.params.max_us)
 
     def servo_command(self) -> dict[int, int]:
         """Channel -> target pulse of the current pose (what the SSC-32 is sent)."""
-        tgt = np.clip(self._to, self.params.min_us, self.params.max_us)
+        tgt = self._to
+        if self.params.show_doubt and self.doubtful:
+            tgt = tgt + self.params.doubt_us * DOUBT
+        tgt = np.clip(tgt, self.params.min_us, self.params.max_us)
         return {int(c): int(round(v)) for c, v in zip(self.params.channels, tgt, strict=True)}
 
     def dof_positions(self) -> Mapping[str, float]:

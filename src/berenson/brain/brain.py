@@ -24,7 +24,7 @@ from berenson.errors import BerensonError
 from berenson.io import atomic_open
 from berenson.neural.lms import LMS, LMSParams
 from berenson.neural.population_code import PopulationCode
-from berenson.neural.saw import SAW, SAWParams
+from berenson.neural.saw import SAW, SAWParams, visual_feature
 from berenson.vision.frontend import FrontEnd, FrontEndParams, Views
 
 FORMAT = "berenson-brain"
@@ -47,12 +47,17 @@ class BrainParams:
     value_readout : {"oev", "wta"}
         What a view votes with: its value vector ``OEV`` (rectified), or the one-hot ``EI``
         after the WTA.
+    ambiguity_margin : float
+        A recognised view is *ambiguous* when its runner-up neuron is recognised too, within
+        this much ``net`` of the winner, and carries another value (the seeds' future work:
+        "several near-equal VF activities"); see :attr:`Answer.ambiguity`.
     """
 
     model: Model = "nm"
     eps1: float = 0.3
     neutral_factor: float = 1e-4
     value_readout: Literal["oev", "wta"] = "oev"
+    ambiguity_margin: float = 0.01
     frontend: FrontEndParams = field(default_factory=FrontEndParams)
     saw: SAWParams = field(default_factory=SAWParams)
     where: WhereParams = field(default_factory=WhereParams)
@@ -64,6 +69,8 @@ class BrainParams:
             raise ValueError(f"eps1 must be in (0, 1], got {self.eps1}")
         if not 0.0 <= self.neutral_factor <= 1.0:
             raise ValueError(f"neutral_factor must be in [0, 1], got {self.neutral_factor}")
+        if not self.ambiguity_margin >= 0.0:
+            raise ValueError(f"ambiguity_margin must be >= 0, got {self.ambiguity_margin}")
         if self.value_readout not in ("oev", "wta"):
             raise ValueError(f"value_readout must be oev or wta, got {self.value_readout!r}")
         if self.saw.n_inputs != self.frontend.n_view:
@@ -111,6 +118,9 @@ class Answer:
     votes : (k, 2) the object centre (x, y) each view votes for (NaN: no vote)
     neurons : (k,) recognised SAW neuron (-1: none)
     feeling : (E,) share of the recognised views whose feeling state (EI) is each value
+    ambiguous : (k,) bool, views whose runner-up neuron is as good (within
+        ``BrainParams.ambiguity_margin``) and carries another value
+    ambiguity : share of the recognised views that are ambiguous (0 when none is recognised)
     """
 
     label: str | None
@@ -127,6 +137,8 @@ class Answer:
     neurons: np.ndarray
     feeling: np.ndarray
     labels: tuple[str, ...] = ()
+    ambiguous: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=bool))
+    ambiguity: float = 0.0
 
     def point_label_names(self) -> list[str | None]:
         """Value name of each focus point (None where not recognised)."""
@@ -142,6 +154,7 @@ class _Perception:
     ei: np.ndarray  # (k,) WTA of OEV, -1 where not recognised
     cx: np.ndarray  # voted centre index on x (NaN when not recognised)
     cy: np.ndarray
+    ambiguous: np.ndarray  # (k,) bool
 
 
 class Brain:
@@ -278,10 +291,19 @@ class Brain:
         return self._perceive_views(views)
 
     def _perceive_views(self, views: Views) -> _Perception:
-        neurons, vf = self.saw.recognise(views.views)
+        gamma = self.saw.params.vigilance_test
+        win, net, second, net2 = self.saw.nearest_two(views.views)
+        vf = visual_feature(net, gamma)  # as SAW.recognise
+        neurons = np.where(vf > 0, win, -1)
         oev = self.values.output_sparse(neurons, vf)
         ok = neurons >= 0
         ei = np.where(ok, np.argmax(oev, axis=1), -1) if len(oev) else np.zeros(0, np.int64)
+        rival = (second >= 0) & (net2 > gamma) & (net - net2 <= self.params.ambiguity_margin)
+        if rival.any():
+            e2 = np.argmax(self.values.weights_[np.maximum(second, 0)], axis=1)
+            ambiguous = ok & rival & (e2 != ei)
+        else:
+            ambiguous = np.zeros(len(ei), dtype=bool)
         lx = np.argmax(self.theta_lx.weights_[np.clip(neurons, 0, None)], axis=1)
         ly = np.argmax(self.theta_ly.weights_[np.clip(neurons, 0, None)], axis=1)
         w = self.params.where
@@ -289,7 +311,7 @@ class Brain:
         dy = self.code_y.to_index(views.points[:, 1]) if len(views) else np.zeros(0)
         cx = np.where(ok, centre_index(dx, lx, w.m_x, circular=w.circular), np.nan)
         cy = np.where(ok, centre_index(dy, ly, w.m_y, circular=w.circular), np.nan)
-        return _Perception(views, neurons, vf, oev, ei, cx, cy)
+        return _Perception(views, neurons, vf, oev, ei, cx, cy, ambiguous)
 
     def _vote_values(self, per: _Perception) -> np.ndarray:
         if self.params.value_readout == "wta":
@@ -370,6 +392,8 @@ class Brain:
             neurons=per.neurons,
             feeling=feeling,
             labels=self.labels,
+            ambiguous=per.ambiguous,
+            ambiguity=float(per.ambiguous.sum() / ok.sum()) if ok.any() else 0.0,
         )
 
     def answer_views(self, views: Views, *, model: Model | None = None) -> Answer:

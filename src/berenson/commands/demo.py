@@ -28,6 +28,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--habituation", action="store_true", help="stop in front of liked artworks for a while"
     )
     p.add_argument(
+        "--show-doubt", action="store_true",
+        help="show on the face when the views are ambiguous (asymmetric brows; the seeds' future work)",
+    )  # fmt: skip
+    p.add_argument(
         "--vision-hz", type=float, default=15.0, help="camera frames per second (default 15, seeds)"
     )
     p.add_argument(
@@ -61,9 +65,11 @@ def run(args: argparse.Namespace) -> int:
 
         museum = load_museum(args.museum)
     console = Console(stderr=True)
+    from berenson.body.head import HeadParams
+
     params = VisitParams(
         visit_s=args.minutes * 60.0, vision_hz=args.vision_hz, habituation=args.habituation,
-        motor=_motor_params(args.without),
+        motor=_motor_params(args.without), head=HeadParams(show_doubt=args.show_doubt),
     )  # fmt: skip
 
     def warn(msg: str) -> None:
@@ -148,4 +154,8 @@ def _print_visit(result, files: dict) -> None:
         f"face {'n/a' if learned is None else f'{100 * learned:.0f} %'}, "
         f"approach ratio {s['approach_ratio_learned']:.2f}"
     )
+    if s.get("show_doubt"):
+        d, c = s["expression_agreement_doubtful"], s["expression_agreement_clear"]
+        print(f"  doubt shown in {s['doubt_frames']} of those frames; face right there "
+              f"{'n/a' if d is None else f'{100 * d:.0f} %'}, elsewhere {'n/a' if c is None else f'{100 * c:.0f} %'}")  # fmt: skip
     print(f"  report: {files['html']}  summary: {files['summary']}")

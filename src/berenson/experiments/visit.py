@@ -279,7 +279,7 @@ def run_visit(
         )
     }
     near_s = {a.id: 0.0 for a in museum.artworks}
-    agree = agree_learned = fill_frames = 0
+    agree = agree_learned = fill_frames = doubt_frames = agree_doubtful = 0
     snapshots: list[dict[str, Any]] = []
     eps = 1e-9
     n_vision = 0
@@ -305,7 +305,10 @@ def run_visit(
                 ctrl.observe(heading, ans.position[0], ans.label, strength, dtv)
             else:
                 ctrl.appreciation.decay(dtv)
-            if head.update(ans.feeling if ans.label is not None else None, dtv):
+            seen = ans.label is not None
+            if head.update(
+                ans.feeling if seen else None, dtv, ambiguity=ans.ambiguity if seen else None
+            ):
                 out.move(t, head.servo_command(), time_ms=int(params.head.transition_s * 1000))
                 robot.set_expression(head.expression, head.servo_command())
             if snap_times and t >= snap_times[0]:
@@ -349,8 +352,11 @@ def run_visit(
                 and truth[0].artwork_id in judgements
             ):
                 fill_frames += 1
-                agree += head.value == judgements[truth[0].artwork_id]
+                ok = head.value == judgements[truth[0].artwork_id]
+                agree += ok
                 agree_learned += head.value == learned.get(truth[0].artwork_id)
+                doubt_frames += head.doubtful
+                agree_doubtful += ok and head.doubtful
             next_s += dt_s
             if progress is not None:
                 progress(t)
@@ -375,6 +381,15 @@ def run_visit(
         "agreement_frames": fill_frames,
         "approach_ratio_learned": (liked_l + 1.0) / (disliked_l + 1.0),
         "expression_agreement_learned": agree_learned / fill_frames if fill_frames else None,
+        # The face's doubt (ambiguous views, shown with --show-doubt) against its errors.
+        "doubt_frames": doubt_frames,
+        "expression_agreement_doubtful": agree_doubtful / doubt_frames if doubt_frames else None,
+        "expression_agreement_clear": (
+            (agree - agree_doubtful) / (fill_frames - doubt_frames)
+            if fill_frames > doubt_frames
+            else None
+        ),
+        "show_doubt": params.head.show_doubt,
         "collisions": int(robot.collisions),
         "distance_m": distance,
         "time_near_s": near_s,

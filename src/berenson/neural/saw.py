@@ -178,19 +178,43 @@ class SAW:
 
         With no neuron recruited the winner is -1 and ``net`` is 0.
         """
+        win, net, _, _ = self._nearest(patterns, runner_up=False)
+        return win, net
+
+    def nearest_two(
+        self, patterns: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`nearest` plus the runner-up: ``(winner, net, second, net_second)``.
+
+        The runner-up is the best of the other candidates of the 8-bit search (the three
+        nearest there), so it is exact unless it is within about 2/255 of a fourth neuron.
+        With fewer than two neurons ``second`` is -1 and ``net_second`` is 0.
+        """
+        return self._nearest(patterns, runner_up=True)
+
+    def _nearest(
+        self, patterns: np.ndarray, *, runner_up: bool
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         x = np.atleast_2d(np.asarray(patterns, dtype=np.float32))
         k = len(x)
         if self.n_used_ == 0:
-            return np.full(k, -1, dtype=np.int64), np.zeros(k)
+            none = np.full(k, -1, dtype=np.int64)
+            return none, np.zeros(k), none.copy(), np.zeros(k)
         kk = min(3, self.n_used_)
         _, idx = cv2.batchDistance(
             _quantise(x), self._w8[: self.n_used_], cv2.CV_32S, normType=cv2.NORM_L1, K=kk
         )
         cand = idx.astype(np.int64)  # (k, kk)
         nets = 1.0 - np.abs(self.weights_[cand] - x[:, None, :]).mean(axis=2, dtype=np.float64)
-        best = np.argmax(nets - 1e-12 * cand, axis=1)  # ties: lowest index
+        order = nets - 1e-12 * cand  # ties: lowest index
+        best = np.argmax(order, axis=1)
         rows = np.arange(k)
-        return cand[rows, best], nets[rows, best]
+        win, net = cand[rows, best], nets[rows, best]
+        if not runner_up or kk < 2:
+            return win, net, np.full(k, -1, dtype=np.int64), np.zeros(k)
+        order[rows, best] = -np.inf
+        second = np.argmax(order, axis=1)
+        return win, net, cand[rows, second], nets[rows, second]
 
     def activity(self, patterns: np.ndarray, vigilance: float | None = None) -> np.ndarray:
         """Full ``VF`` activity ``(k, n_used)`` (plain numpy, for inspection and tests)."""
