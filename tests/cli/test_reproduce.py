@@ -103,6 +103,12 @@ def test_survey_entry(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> Non
         (["roman2017-fig9", "--kind", "builtin", "--test-per-object", "0"], "--test-per-object"),
         (["roman2017-fig9", "--kind", "builtin", "--param", "same_hanging=maybe"], "same_hanging"),
         (["roman2017-fig9", "--kind", "builtin", "--param", "bogus=1"], "NAME=VALUE"),
+        (["paladyn2018-table3", "--kind", "builtin", "--when-full", "adapt"], "--when-full is an"),
+        (
+            ["paladyn2018-table3", "--kind", "builtin", "--param", "same_place=true"],
+            "--param is an",
+        ),
+        (["roman2017-table4", "--seed", "3"], "takes only --out"),
     ],
 )
 def test_bad_options_one_line(tmp_path: Path, capsys, args: list[str], message: str) -> None:

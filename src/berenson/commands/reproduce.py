@@ -60,6 +60,8 @@ def run(args: argparse.Namespace) -> int:
     )
 
     kind = family(args.entry)
+    if kind != "recognition":
+        _no_recognition_options(args, kind)
     if kind == "population":
         return _run_population(args)
     if kind == "survey":
@@ -127,6 +129,27 @@ def _run_population(args: argparse.Namespace) -> int:
     console.print(f"report: {out / (args.entry + '.md')}, {out / (args.entry + '.json')}, "
                   f"{folder / 'report.html'}")  # fmt: skip
     return 0
+
+
+_RECOGNITION_ONLY = {"param": "--param", "test_per_object": "--test-per-object",
+                     "labels": "--labels", "normalisation_a": "--normalisation-a",
+                     "sigma": "--sigma", "eps1": "--eps1", "field": "--field",
+                     "when_full": "--when-full"}  # fmt: skip
+
+
+def _no_recognition_options(args: argparse.Namespace, kind: str) -> None:
+    """The recognition entries' options are an error elsewhere, not silently ignored."""
+    from berenson.errors import BerensonError
+
+    defaults = {"param": [], "test_per_object": 100}
+    for dest, flag in _RECOGNITION_ONLY.items():
+        if getattr(args, dest, None) != defaults.get(dest):
+            raise BerensonError(
+                f"{flag} is an option of the recognition entries, not of the {kind} ones "
+                f"(the population study's own options: berenson population --help)"
+            )
+    if kind == "survey" and (args.kind or args.data or args.workers != 1 or args.seed != 0):
+        raise BerensonError("the survey entry takes only --out (it analyses the seed's answers)")
 
 
 def _short(column: str) -> str:
