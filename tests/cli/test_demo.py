@@ -87,3 +87,23 @@ def test_demo_show_doubt(tmp_path, capsys) -> None:
     assert s["show_doubt"] is True and 0 <= s["doubt_frames"] <= s["agreement_frames"]
     assert "expression_agreement_clear" in s and "expression_agreement_doubtful" in s
     assert "doubt shown in" in capsys.readouterr().out
+
+
+def test_pooled_doubt_counts_frames() -> None:
+    from berenson.experiments.visit import summarise_visits
+
+    base = {"approach_ratio": 2.0, "time_near_liked_s": 1.0, "time_near_disliked_s": 0.0,
+            "collisions": 0, "distance_m": 1.0, "learned_agrees_with_taught": 1.0,
+            "realtime_factor_cpu": 20.0}  # fmt: skip
+    a = {**base, "agreement_frames": 10, "expression_agreement": 0.8, "doubt_frames": 4,
+         "expression_agreement_doubtful": 1.0}  # fmt: skip
+    b = {**base, "agreement_frames": 6, "expression_agreement": 0.5, "doubt_frames": 0,
+         "expression_agreement_doubtful": None}  # fmt: skip
+    for d in (a, b):
+        d.update(
+            {k: d.get(k, 0) for k in ("expression_agreement_learned", "approach_ratio_learned")}
+        )
+    agg = summarise_visits([a, b], [0, 1])
+    # 8 + 3 agreeing of 16 frames; 4 doubtful, all agreeing; so 7 of the 12 clear frames
+    assert agg["doubt_frames"] == 4 and agg["expression_agreement_doubtful_pooled"] == 1.0
+    assert agg["expression_agreement_clear_pooled"] == 7 / 12

@@ -103,6 +103,13 @@ def run(args: argparse.Namespace) -> int:
               f"{agg['approach_ratio_median']:.2f}, above 1 in {agg['seeds_with_approach_ratio_above_1']} of {len(seeds)}; "
               f"face agreed in {'n/a' if pooled is None else f'{100 * pooled:.1f} %'} of {agg['agreement_frames']} frames; "
               f"{agg['collisions']} collisions")  # fmt: skip
+        if params.head.show_doubt:
+            d, c = (
+                agg["expression_agreement_doubtful_pooled"],
+                agg["expression_agreement_clear_pooled"],
+            )
+            print(f"  doubt shown in {agg['doubt_frames']} of those frames; face right there "
+                  f"{'n/a' if d is None else f'{100 * d:.1f} %'}, elsewhere {'n/a' if c is None else f'{100 * c:.1f} %'}")  # fmt: skip
         print(f"  report: {files['html']}  summary: {files['json']}")
     return 0
 

@@ -466,7 +466,8 @@ def summarise_visits(summaries: Sequence[dict[str, Any]], seeds: Sequence[int]) 
     A single visit sees few frames filled by an artwork (3 to 250 in 3 minutes), so besides the
     per-seed rows this pools the frames: ``expression_agreement_pooled`` is agreeing frames over
     all filled frames, ``approach_ratio_pooled`` the total time near liked over near disliked
-    artworks (each plus 1 s, as per seed).
+    artworks (each plus 1 s, as per seed). The face's doubt is pooled the same way
+    (``doubt_frames``, ``expression_agreement_doubtful_pooled`` / ``_clear_pooled``).
     """
     if len(summaries) != len(seeds) or not summaries:
         raise ValueError("one summary per seed, at least one")
@@ -479,6 +480,12 @@ def summarise_visits(summaries: Sequence[dict[str, Any]], seeds: Sequence[int]) 
     liked = sum(d["time_near_liked_s"] for d in summaries)
     disliked = sum(d["time_near_disliked_s"] for d in summaries)
     ratios = np.array([d["approach_ratio"] for d in summaries])
+    doubt = sum(int(d.get("doubt_frames", 0)) for d in summaries)
+    doubt_agreeing = sum(
+        round((d.get("expression_agreement_doubtful") or 0.0) * d.get("doubt_frames", 0))
+        for d in summaries
+    )
+    agreeing_n = round(agreeing)
     return {
         "seeds": [int(s) for s in seeds],
         "per_seed": rows,
@@ -492,4 +499,9 @@ def summarise_visits(summaries: Sequence[dict[str, Any]], seeds: Sequence[int]) 
         "agreement_frames": frames,
         "collisions": int(sum(d["collisions"] for d in summaries)),
         "distance_m": float(sum(d["distance_m"] for d in summaries)),
+        "doubt_frames": doubt,
+        "expression_agreement_doubtful_pooled": doubt_agreeing / doubt if doubt else None,
+        "expression_agreement_clear_pooled": (
+            (agreeing_n - doubt_agreeing) / (frames - doubt) if frames > doubt else None
+        ),
     }
