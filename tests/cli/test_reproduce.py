@@ -91,6 +91,8 @@ def test_population_entries_builtin_share_one_run(
 def test_survey_entry(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["reproduce", "roman2017-table4", "--out", str(tmp_path)]) == 0
     assert "0.3301" in capsys.readouterr().out
+    assert (tmp_path / "roman2017-table4.png").read_bytes()[:4] == b"\x89PNG"
+    assert "![roman2017-table4.png]" in (tmp_path / "roman2017-table4.md").read_text()
     doc = json.loads((tmp_path / "roman2017-table4.json").read_text())
     assert round(doc["questions"]["Q1"]["p_value"], 4) == 0.3301
 

@@ -19,6 +19,7 @@ def test_survey_shipped_example(tmp_path: Path, capsys: pytest.CaptureFixture[st
     assert {"p_value", "mean", "sd", "n"} <= set(q1)
     assert round(q1["p_value"], 4) == 0.3301
     assert (tmp_path / "o" / "table4.md").is_file()
+    assert (tmp_path / "o" / "table4.png").read_bytes()[:4] == b"\x89PNG"
     assert (tmp_path / "o" / "table4.csv").read_text().startswith("question,p_value,mean_informed")
 
 

@@ -15,7 +15,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--test", choices=("student", "welch", "mannwhitney"), default="student",
                    help="two-group test (student: the seed's, default)")  # fmt: skip
     p.add_argument("--json", metavar="PATH", help="write the results as JSON")
-    p.add_argument("--out", metavar="DIR", help="write table4.csv and table4.md here")
+    p.add_argument("--out", metavar="DIR", help="write table4.csv, table4.md and table4.png here")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -27,6 +27,7 @@ def run(args: argparse.Namespace) -> int:
         SurveyParams,
         analyse_survey,
         read_answers,
+        table4_figure,
         table4_markdown,
     )
     from berenson.io import write_json, write_text
@@ -55,6 +56,7 @@ def run(args: argparse.Namespace) -> int:
             ]
             rows.append(",".join(cells))
         write_text(out / "table4.csv", "\n".join(rows) + "\n")
+        table4_figure(result, out / "table4.png")
     if args.json:
         write_json(args.json, clean_json(result))
     return 0

@@ -304,11 +304,19 @@ def write_population_entry(entry: str, summary: dict, folder: Path, out_dir: Pat
 def run_survey_entry(entry: str, out_dir: Path) -> tuple[dict, str]:
     """The seed's Table III answers analysed as its Table IV; writes ``<entry>.md``/``.json``."""
     from berenson.experiments.population_report import clean_json
-    from berenson.experiments.survey import EXAMPLE, analyse_survey, read_answers, table4_markdown
+    from berenson.experiments.survey import (
+        EXAMPLE,
+        analyse_survey,
+        read_answers,
+        table4_figure,
+        table4_markdown,
+    )
 
     result = analyse_survey(read_answers(EXAMPLE))
     md = table4_markdown(result, seed=True)
-    write_text(out_dir / f"{entry}.md", f"# Reproduction: {entry}\n\n{ENTRIES[entry]}\n\n{md}")
+    fig = table4_figure(result, out_dir / f"{entry}.png")
+    write_text(out_dir / f"{entry}.md",
+               f"# Reproduction: {entry}\n\n{ENTRIES[entry]}\n\n{md}\n![{fig.name}]({fig.name})\n")  # fmt: skip
     write_json(
         out_dir / f"{entry}.json", {"entry": entry, "answers": str(EXAMPLE), **clean_json(result)}
     )

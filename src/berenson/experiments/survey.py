@@ -202,3 +202,30 @@ def table4_markdown(result: dict[str, Any], *, seed: bool = False) -> str:
                 + "\n"
             )
     return text
+
+
+def table4_figure(result: dict[str, Any], path: str | os.PathLike[str]) -> Path:
+    """Bars of each group's mean answer per question with SEM error bars, the p-value above
+    (a PNG for people; the numbers are in the table). Returns the path written."""
+    from berenson.plotting import pyplot, save_figure
+
+    plt = pyplot()
+    groups, qs = result["groups"], list(result["questions"])
+    fig, ax = plt.subplots(figsize=(max(3.5, 1.3 * len(qs) + 1.5), 3.4))
+    width = 0.8 / max(len(groups), 1)
+    x = np.arange(len(qs))
+    for k, g in enumerate(groups):
+        means = [result["questions"][q]["mean"][g] for q in qs]
+        sems = [result["questions"][q]["sem"][g] for q in qs]
+        ax.bar(x + (k - (len(groups) - 1) / 2) * width, [np.nan if m is None else m for m in means],
+               width, yerr=[0.0 if s is None else s for s in sems], capsize=4, label=g)  # fmt: skip
+    for i, q in enumerate(qs):
+        pv = result["questions"][q]["p_value"]
+        ax.annotate("p = -" if pv is None else f"p = {pv:.3g}", (i, 5.15), ha="center", fontsize=8)
+    ax.set_xticks(x, qs)
+    ax.set_ylim(0, 5.6)
+    ax.set_yticks(range(1, 6))
+    ax.set_ylabel("answer (1 = never .. 5 = always)")
+    ax.set_title(f"Survey, mean +- SEM ({result.get('test', 'student')} test)")
+    ax.legend(fontsize=8, loc="lower right")
+    return save_figure(fig, Path(path))
