@@ -63,11 +63,11 @@ def _segment_hits(
     dx, dy = dirs[:, 0:1], dirs[:, 1:2]
     wx, wy = ax - origins[:, 0:1], ay - origins[:, 1:2]
     denom = dx * ey - dy * ex
-    with np.errstate(divide="ignore", invalid="ignore"):
-        # 1 / denom where the ray is not parallel to the segment, NaN (a miss) where it is.
-        inv = np.where(np.abs(denom) > _EPS, 1.0 / denom, np.nan)
-        t = (wx * ey - wy * ex) * inv
-        u = (wx * dy - wy * dx) * inv
+    # 1 / denom where the ray is not parallel to the segment, NaN (a miss) where it is; the
+    # division runs only there (a near-parallel denom, even subnormal, would overflow)
+    inv = np.divide(1.0, denom, out=np.full(denom.shape, np.nan), where=np.abs(denom) > _EPS)
+    t = (wx * ey - wy * ex) * inv
+    u = (wx * dy - wy * dx) * inv
     ok = (t > t_min) & (u >= 0.0) & (u <= 1.0)
     return np.where(ok, t, np.inf), u
 
