@@ -906,10 +906,7 @@ class _CoilBuilder:
                         float(rng.uniform(-w / 2, w / 2)),
                         float(rng.uniform(-0.3 * h, 0.35 * h)),
                     )
-                    db = dbox * ds + np.array([rx, ry, rx, ry])
-                    ix = max(0.0, min(tb[2], db[2]) - max(tb[0], db[0]))
-                    iy = max(0.0, min(tb[3], db[3]) - max(tb[1], db[1]))
-                    if ix * iy <= p.max_overlap * (tb[2] - tb[0]) * (tb[3] - tb[1]):
+                    if _covers_little(tb, dbox * ds + np.array([rx, ry, rx, ry]), p.max_overlap):
                         others.append((dname, angle, ds, rx, ry, depth, tilt))
                         break
             self._places[name] = _Place(backdrop, table, edge, tuple(others), float(front_deg))
@@ -953,10 +950,7 @@ class _CoilBuilder:
             ds = p.learn_scale * float(rng.uniform(*p.distractor_scale))
             for _try in range(30):
                 dx, dy = float(rng.uniform(0, w - 1)), float(rng.uniform(h * 0.2, h * 0.85))
-                db = dbox * ds + np.array([dx, dy, dx, dy])
-                ix = max(0.0, min(tb[2], db[2]) - max(tb[0], db[0]))
-                iy = max(0.0, min(tb[3], db[3]) - max(tb[1], db[1]))
-                if ix * iy <= p.max_overlap * (tb[2] - tb[0]) * (tb[3] - tb[1]):
+                if _covers_little(tb, dbox * ds + np.array([dx, dy, dx, dy]), p.max_overlap):
                     scene, _ = compose_scene(
                         scene,
                         dimg,
@@ -1003,6 +997,13 @@ class _CoilBuilder:
             scene, _ = compose_scene(scene, dimg, dmask, centre_px=(cx + g * x, cy + g * ry),
                                      scale=ds * g, angle_deg=tilt)  # fmt: skip
         return scene
+
+
+def _covers_little(target: np.ndarray, box: np.ndarray, max_overlap: float) -> bool:
+    """Whether ``box`` covers at most ``max_overlap`` of the ``target`` box (x0, y0, x1, y1)."""
+    ix = max(0.0, min(target[2], box[2]) - max(target[0], box[0]))
+    iy = max(0.0, min(target[3], box[3]) - max(target[1], box[1]))
+    return ix * iy <= max_overlap * (target[2] - target[0]) * (target[3] - target[1])
 
 
 def _camera(
