@@ -24,7 +24,7 @@ from berenson.errors import BerensonError
 from berenson.io import atomic_open
 from berenson.neural.lms import LMS, LMSParams
 from berenson.neural.population_code import PopulationCode
-from berenson.neural.saw import SAW, SAWParams, visual_feature
+from berenson.neural.saw import SAW, SAWParams
 from berenson.vision.frontend import FrontEnd, FrontEndParams, Views
 
 FORMAT = "berenson-brain"
@@ -292,13 +292,12 @@ class Brain:
 
     def _perceive_views(self, views: Views) -> _Perception:
         gamma = self.saw.params.vigilance_test
-        win, net, second, net2 = self.saw.nearest_two(views.views)
-        vf = visual_feature(net, gamma)  # as SAW.recognise
-        neurons = np.where(vf > 0, win, -1)
+        neurons, vf, second, net2 = self.saw.recognise_two(views.views)
         oev = self.values.output_sparse(neurons, vf)
         ok = neurons >= 0
         ei = np.where(ok, np.argmax(oev, axis=1), -1) if len(oev) else np.zeros(0, np.int64)
-        rival = (second >= 0) & (net2 > gamma) & (net - net2 <= self.params.ambiguity_margin)
+        # vf is the winner's net wherever it is recognised (the only views that can be ambiguous)
+        rival = (second >= 0) & (net2 > gamma) & (vf - net2 <= self.params.ambiguity_margin)
         if rival.any():
             e2 = np.argmax(self.values.weights_[np.maximum(second, 0)], axis=1)
             ambiguous = ok & rival & (e2 != ei)

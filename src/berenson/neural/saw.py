@@ -229,11 +229,24 @@ class SAW:
 
         Returns ``(winner (k,), vf (k,))``; ``winner`` is -1 where nothing is recognised.
         """
-        gamma = self.params.vigilance_test if vigilance is None else vigilance
         win, net = self.nearest(patterns)
+        return self._gate(win, net, vigilance)
+
+    def recognise_two(
+        self, patterns: np.ndarray, vigilance: float | None = None
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`recognise` plus the runner-up of :meth:`nearest_two` (ungated):
+        ``(winner, vf, second, net_second)``."""
+        win, net, second, net2 = self.nearest_two(patterns)
+        win, vf = self._gate(win, net, vigilance)
+        return win, vf, second, net2
+
+    def _gate(
+        self, win: np.ndarray, net: np.ndarray, vigilance: float | None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        gamma = self.params.vigilance_test if vigilance is None else vigilance
         vf = visual_feature(net, gamma)
-        win = np.where(vf > 0, win, -1)
-        return win, vf
+        return np.where(vf > 0, win, -1), vf
 
     # -- learning ----------------------------------------------------------------------
     def learn(self, pattern: np.ndarray, vigilance: float | None = None) -> SAWStep:
