@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 
+from _cli import one_line_error as _err
 from berenson.cli import main
 
 SMALL = [
@@ -20,12 +21,6 @@ SMALL = [
     "100",
     "--quiet",
 ]
-
-
-def _err(capsys: pytest.CaptureFixture[str]) -> str:
-    err = capsys.readouterr().err.strip()
-    assert "\n" not in err and "Traceback" not in err
-    return err
 
 
 def test_population_builtin_end_to_end_and_resume(tmp_path: Path, capsys) -> None:

@@ -7,14 +7,9 @@ from pathlib import Path
 
 import pytest
 
+from _cli import one_line_error as _err
 from berenson.cli import main
 from berenson.experiments.reproduce import ENTRIES, family
-
-
-def _err(capsys: pytest.CaptureFixture[str]) -> str:
-    err = capsys.readouterr().err.strip()
-    assert "\n" not in err and "Traceback" not in err
-    return err
 
 
 def test_every_entry_has_a_family() -> None:

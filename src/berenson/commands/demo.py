@@ -104,12 +104,8 @@ def run(args: argparse.Namespace) -> int:
               f"face agreed in {'n/a' if pooled is None else f'{100 * pooled:.1f} %'} of {agg['agreement_frames']} frames; "
               f"{agg['collisions']} collisions")  # fmt: skip
         if params.head.show_doubt:
-            d, c = (
-                agg["expression_agreement_doubtful_pooled"],
-                agg["expression_agreement_clear_pooled"],
-            )
-            print(f"  doubt shown in {agg['doubt_frames']} of those frames; face right there "
-                  f"{'n/a' if d is None else f'{100 * d:.1f} %'}, elsewhere {'n/a' if c is None else f'{100 * c:.1f} %'}")  # fmt: skip
+            print(_doubt_line(agg["doubt_frames"], agg["expression_agreement_doubtful_pooled"],
+                              agg["expression_agreement_clear_pooled"], digits=1))  # fmt: skip
         print(f"  report: {files['html']}  summary: {files['json']}")
     return 0
 
@@ -162,7 +158,15 @@ def _print_visit(result, files: dict) -> None:
         f"approach ratio {s['approach_ratio_learned']:.2f}"
     )
     if s.get("show_doubt"):
-        d, c = s["expression_agreement_doubtful"], s["expression_agreement_clear"]
-        print(f"  doubt shown in {s['doubt_frames']} of those frames; face right there "
-              f"{'n/a' if d is None else f'{100 * d:.0f} %'}, elsewhere {'n/a' if c is None else f'{100 * c:.0f} %'}")  # fmt: skip
+        print(_doubt_line(s["doubt_frames"], s["expression_agreement_doubtful"],
+                          s["expression_agreement_clear"], digits=0))  # fmt: skip
     print(f"  report: {files['html']}  summary: {files['summary']}")
+
+
+def _doubt_line(frames: int, doubtful: float | None, clear: float | None, *, digits: int) -> str:
+    """The face's doubt against its agreement, for the printed summary."""
+
+    def pct(v: float | None) -> str:
+        return "n/a" if v is None else f"{100 * v:.{digits}f} %"
+
+    return f"  doubt shown in {frames} of those frames; face right there {pct(doubtful)}, elsewhere {pct(clear)}"
