@@ -1,13 +1,31 @@
-"""Safe file input and output: atomic writes, image and CSV reading with one-line errors."""
+"""Safe file input and output: the one output policy, input limits, atomic writes.
+
+Output policy (docs/reliability.md): every output path is checked before any work
+(:func:`check_output_file`, :func:`prepare_output_dir`); a symlink is written through (its
+target is replaced atomically, the link stays); FIFOs, devices and sockets are refused; an
+output that is also an input is refused; files are written to a temporary file beside the
+target and renamed over it, and temporary files left by a killed run are removed by the next
+write beside them. ``-`` as a JSON path means standard output.
+
+Input limits: :func:`check_input_file` refuses FIFOs, devices and files past
+``BERENSON_MAX_FILE_MB`` (default 512) before reading; :func:`read_image` checks the pixel
+count in the header against ``BERENSON_MAX_IMAGE_PIXELS`` (default 50 million) before
+decoding.
+"""
 
 from __future__ import annotations
 
 import contextlib
+import contextvars
 import csv
 import json
+import math
 import os
+import stat
+import struct
+import sys
 import tempfile
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
 from typing import IO, Any
 
@@ -16,6 +34,235 @@ import numpy as np
 from berenson.errors import BerensonError
 
 _IMAGE_SUFFIXES = {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".pgm", ".ppm", ".webp"}
+
+DEFAULT_MAX_FILE_MB = 512
+DEFAULT_MAX_IMAGE_PIXELS = 50_000_000
+# OpenCV's own decoder limit, for formats whose header is not checked here (TIFF).
+os.environ.setdefault("OPENCV_IO_MAX_IMAGE_PIXELS", str(DEFAULT_MAX_IMAGE_PIXELS))
+
+#: Where ``write_json("-")`` writes: the CLI points it at the real standard output while it
+#: sends its human-readable messages to standard error.
+json_stdout: contextvars.ContextVar[IO[str] | None] = contextvars.ContextVar(
+    "json_stdout", default=None
+)
+
+
+def _env_limit(name: str, default: float) -> float:
+    text = os.environ.get(name)
+    if not text:
+        return default
+    try:
+        value = float(text)
+    except ValueError:
+        raise BerensonError(f"not a number: {text!r}", path=name) from None
+    if not math.isfinite(value) or value <= 0:
+        raise BerensonError(f"must be a positive number, got {text!r}", path=name)
+    return value
+
+
+def max_file_bytes() -> int:
+    """The largest input file read (``BERENSON_MAX_FILE_MB``, default 512 MB)."""
+    return int(_env_limit("BERENSON_MAX_FILE_MB", DEFAULT_MAX_FILE_MB) * 1024 * 1024)
+
+
+def max_image_pixels() -> int:
+    """The largest image decoded (``BERENSON_MAX_IMAGE_PIXELS``, default 50 million)."""
+    return int(_env_limit("BERENSON_MAX_IMAGE_PIXELS", DEFAULT_MAX_IMAGE_PIXELS))
+
+
+def check_input_file(
+    path: str | os.PathLike[str], *, what: str = "file", max_bytes: int | None = None
+) -> Path:
+    """``path`` as a readable regular file within the size limit, checked before reading.
+
+    Raises
+    ------
+    BerensonError
+        If it is missing, a folder, a FIFO, device or socket (reading one could hang or never
+        end), or larger than ``max_bytes`` (default :func:`max_file_bytes`).
+    """
+    p = Path(path)
+    try:
+        st = os.stat(p)
+    except FileNotFoundError:
+        raise BerensonError("no such file", path=p) from None
+    except OSError as exc:
+        raise BerensonError(f"cannot read ({exc.strerror})", path=p) from None
+    if stat.S_ISDIR(st.st_mode):
+        raise BerensonError(f"is a folder, not a {what}", path=p)
+    if not stat.S_ISREG(st.st_mode):
+        raise BerensonError(
+            f"is not a regular file (a FIFO, device or socket); refusing to read it as a {what}",
+            path=p,
+        )
+    limit = max_file_bytes() if max_bytes is None else max_bytes
+    if st.st_size > limit:
+        raise BerensonError(
+            f"{what} of {st.st_size / 2**20:.1f} MB is larger than the limit of "
+            f"{limit / 2**20:.0f} MB (raise it with BERENSON_MAX_FILE_MB)",
+            path=p,
+        )
+    return p
+
+
+def read_bytes_checked(path: str | os.PathLike[str], *, what: str = "file") -> bytes:
+    """The bytes of a regular file within the size limit (see :func:`check_input_file`)."""
+    p = check_input_file(path, what=what)
+    try:
+        return p.read_bytes()
+    except OSError as exc:
+        raise BerensonError(f"cannot read ({exc.strerror})", path=p) from None
+
+
+# -- the output policy -------------------------------------------------------------------
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    try:
+        return os.path.samefile(a, b)
+    except OSError:
+        return os.path.realpath(a) == os.path.realpath(b)
+
+
+def check_output_file(
+    path: str | os.PathLike[str] | None,
+    option: str,
+    *,
+    inputs: Iterable[str | os.PathLike[str] | None] = (),
+    allow_stdout: bool = False,
+) -> Path | None:
+    """Check an output file before any work; returns the path (None for none or ``-``).
+
+    The folder it goes in must exist and be writable; an existing path must be a regular
+    file (a symlink is followed: its target is what gets replaced); it must not be one of
+    ``inputs``.
+
+    Raises
+    ------
+    BerensonError
+        Naming the option and the path, for each of the cases above.
+    """
+    if path is None or str(path) == "":
+        return None
+    if str(path) == "-":
+        if allow_stdout:
+            return None
+        raise BerensonError("'-' (standard output) is not possible here; give a file", path=option)
+    p = Path(path)
+    real = Path(os.path.realpath(p))
+    if real.exists():
+        if real.is_dir():
+            raise BerensonError(f"{option} must be a file path, not a folder", path=p)
+        if not real.is_file():
+            raise BerensonError(
+                f"{option}: not a regular file (a FIFO, device or socket); refusing to write to it",
+                path=p,
+            )
+    parent = real.parent
+    if not parent.exists():
+        raise BerensonError(
+            f"{option}: folder {parent} does not exist (create it first)", path=p
+        )
+    if not parent.is_dir():
+        raise BerensonError(f"{option}: {parent} is not a folder", path=p)
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise BerensonError(f"{option}: cannot write in folder {parent} (permission denied)", path=p)
+    for src in inputs:
+        if src is not None and str(src) not in ("", "-") and Path(src).exists():
+            if _same_file(Path(src), real):
+                raise BerensonError(
+                    f"{option} is also an input ({src}); refusing to overwrite it", path=p
+                )
+    return p
+
+
+def check_distinct_outputs(outputs: Sequence[tuple[str | os.PathLike[str] | None, str]]) -> None:
+    """Refuse two options naming the same output file."""
+    seen: dict[str, str] = {}
+    for path, option in outputs:
+        if path is None or str(path) in ("", "-"):
+            continue
+        key = os.path.realpath(path)
+        if key in seen:
+            raise BerensonError(f"{option} and {seen[key]} name the same file", path=path)
+        seen[key] = option
+
+
+def prepare_output_dir(
+    path: str | os.PathLike[str], option: str, *, force: bool, command: str,
+    resume_marker: str | None = None,
+) -> Path:  # fmt: skip
+    """Check (before any work) and create an output folder; returns it.
+
+    A new folder is created with its parents. An existing folder must be empty, or ``force``
+    given (then the command replaces only its own files; other files stay), or hold
+    ``resume_marker`` (an earlier run of the same command, which it resumes). Temporary
+    files left by a killed run are removed.
+
+    Raises
+    ------
+    BerensonError
+        If the path is a file or special file, a non-empty folder without ``force``, or cannot
+        be created or written.
+    """
+    out = Path(path)
+    if out.exists() and not out.is_dir():
+        raise BerensonError(f"{option}: exists and is not a folder", path=out)
+    if out.is_dir():
+        remove_stale_temp_files(out)
+        busy = any(True for _ in out.iterdir())
+        resumable = resume_marker is not None and (out / resume_marker).is_file()
+        if busy and not force and not resumable:
+            raise BerensonError(
+                f"{option}: folder is not empty; use --force to replace {command}'s files in it "
+                f"(other files are left alone)",
+                path=out,
+            )
+    else:
+        try:
+            out.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise BerensonError(
+                f"{option}: cannot create folder ({exc.strerror})", path=out
+            ) from None
+    if not os.access(out, os.W_OK | os.X_OK):
+        raise BerensonError(f"{option}: cannot write in this folder (permission denied)", path=out)
+    return out
+
+
+def _temp_prefix(name: str) -> str:
+    return f".{name}.{os.getpid()}."
+
+
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OSError):
+        return True
+    return True
+
+
+def remove_stale_temp_files(folder: Path, name: str | None = None) -> int:
+    """Remove the temporary files of killed writers in ``folder`` (of ``name`` if given)."""
+    pattern = f".{name}.*.tmp" if name else ".*.tmp"
+    removed = 0
+    try:
+        candidates = list(folder.glob(pattern))
+    except OSError:
+        return 0
+    for tmp in candidates:
+        parts = tmp.name[1:].rsplit(".", 3)  # NAME, PID, RANDOM, "tmp"
+        if len(parts) != 4 or not parts[1].isdigit():
+            continue
+        if name is not None and parts[0] != name:
+            continue
+        if not _pid_alive(int(parts[1])):
+            with contextlib.suppress(OSError):
+                tmp.unlink()
+                removed += 1
+    return removed
 
 
 @contextlib.contextmanager
@@ -26,14 +273,19 @@ def atomic_open(path: str | os.PathLike[str], mode: str = "w") -> Iterator[IO[An
     """
     if mode not in ("w", "wb"):
         raise ValueError("atomic_open writes only: mode 'w' or 'wb'")
-    target = Path(path)
+    given = Path(path)
+    target = Path(os.path.realpath(given)) if given.is_symlink() else given  # write through
+    if target.exists() and not target.is_file():
+        kind = "a folder" if target.is_dir() else "not a regular file (a FIFO, device or socket)"
+        raise BerensonError(f"is {kind}; refusing to replace it", path=given)
     parent = target.parent if str(target.parent) else Path(".")
     try:
         parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise BerensonError(f"cannot create folder ({exc.strerror})", path=parent) from None
+    remove_stale_temp_files(parent, target.name)
     try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=parent)
+        fd, tmp = tempfile.mkstemp(prefix=_temp_prefix(target.name), suffix=".tmp", dir=parent)
     except OSError as exc:
         raise BerensonError(f"cannot write here ({exc.strerror})", path=target) from None
     try:
@@ -56,9 +308,19 @@ def _umask() -> int:
 
 
 def write_json(path: str | os.PathLike[str], data: Any) -> None:
-    """Write ``data`` as indented JSON, atomically."""
+    """Write ``data`` as indented JSON, atomically (``-``: standard output).
+
+    NaN and infinity (not JSON) are written as ``null``.
+    """
+    data = _finite_or_none(data)
+    if str(path) == "-":
+        out = json_stdout.get() or sys.stdout
+        json.dump(data, out, indent=2, default=_json_default, allow_nan=False)
+        out.write("\n")
+        out.flush()
+        return
     with atomic_open(path, "w") as fh:
-        json.dump(data, fh, indent=2, sort_keys=False, default=_json_default)
+        json.dump(data, fh, indent=2, sort_keys=False, default=_json_default, allow_nan=False)
         fh.write("\n")
 
 
@@ -66,6 +328,18 @@ def write_text(path: str | os.PathLike[str], text: str) -> None:
     """Write a text file atomically."""
     with atomic_open(path, "w") as fh:
         fh.write(text)
+
+
+def _finite_or_none(obj: Any) -> Any:
+    if isinstance(obj, float | np.floating):
+        return float(obj) if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: _finite_or_none(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_finite_or_none(v) for v in obj]
+    if isinstance(obj, np.ndarray) and obj.dtype.kind == "f":
+        return _finite_or_none(obj.tolist())
+    return obj
 
 
 def _json_default(obj: Any) -> Any:
@@ -158,16 +432,19 @@ def read_image(path: str | os.PathLike[str], *, gray: bool = True) -> np.ndarray
     import cv2
 
     p = Path(path)
-    if not p.exists():
-        raise BerensonError("no such file", path=p)
-    if p.is_dir():
-        raise BerensonError("is a folder, not an image", path=p)
-    try:
-        raw = p.read_bytes()
-    except OSError as exc:
-        raise BerensonError(f"cannot read ({exc.strerror})", path=p) from None
+    raw = read_bytes_checked(p, what="image")
     if not raw:
         raise BerensonError("empty file, not an image", path=p)
+    size = image_header_size(raw)
+    if size is not None:
+        w, h = size
+        limit = max_image_pixels()
+        if w * h > limit:
+            raise BerensonError(
+                f"image of {w}x{h} pixels is larger than the limit of {limit:,} pixels "
+                f"(raise it with BERENSON_MAX_IMAGE_PIXELS)",
+                path=p,
+            )
     buf = np.frombuffer(_without_icc_profile(raw), dtype=np.uint8)
     flag = cv2.IMREAD_GRAYSCALE if gray else cv2.IMREAD_COLOR
     img = cv2.imdecode(buf, flag)
@@ -177,6 +454,55 @@ def read_image(path: str | os.PathLike[str], *, gray: bool = True) -> np.ndarray
     if _looks_truncated(raw):
         raise BerensonError("truncated or corrupt image", path=p)
     return img
+
+
+def image_header_size(raw: bytes) -> tuple[int, int] | None:
+    """(width, height) read from a PNG, JPEG, BMP, PNM or WebP header; None if not found."""
+    try:
+        if raw.startswith(b"\x89PNG\r\n\x1a\n") and raw[12:16] == b"IHDR":
+            return struct.unpack(">II", raw[16:24])
+        if raw.startswith(b"BM") and len(raw) >= 26:
+            w, h = struct.unpack("<ii", raw[18:26])
+            return abs(w), abs(h)
+        if raw[:2] in (b"P1", b"P2", b"P3", b"P4", b"P5", b"P6"):
+            fields: list[int] = []
+            for line in raw[2:4096].split(b"\n"):
+                line = line.split(b"#")[0]
+                fields += [int(t) for t in line.split()]
+                if len(fields) >= 2:
+                    return fields[0], fields[1]
+            return None
+        if raw.startswith(b"RIFF") and raw[8:12] == b"WEBP":
+            kind = raw[12:16]
+            if kind == b"VP8X":
+                w = int.from_bytes(raw[24:27], "little") + 1
+                h = int.from_bytes(raw[27:30], "little") + 1
+                return w, h
+            if kind == b"VP8L":
+                b = int.from_bytes(raw[21:25], "little")
+                return (b & 0x3FFF) + 1, ((b >> 14) & 0x3FFF) + 1
+            if kind == b"VP8 ":
+                w, h = struct.unpack("<HH", raw[26:30])
+                return w & 0x3FFF, h & 0x3FFF
+            return None
+        if raw.startswith(b"\xff\xd8"):
+            pos = 2
+            while pos + 9 < len(raw):
+                if raw[pos] != 0xFF:
+                    return None
+                marker = raw[pos + 1]
+                if marker in (0xD8, 0x01) or 0xD0 <= marker <= 0xD7:
+                    pos += 2
+                    continue
+                n = int.from_bytes(raw[pos + 2 : pos + 4], "big")
+                if 0xC0 <= marker <= 0xCF and marker not in (0xC4, 0xC8, 0xCC):
+                    h, w = struct.unpack(">HH", raw[pos + 5 : pos + 9])
+                    return w, h
+                pos += 2 + n
+            return None
+    except (struct.error, ValueError):
+        return None
+    return None
 
 
 def _without_icc_profile(raw: bytes) -> bytes:

@@ -1,4 +1,8 @@
-"""Shared plotting setup: matplotlib without a display, value colours of the seeds."""
+"""Shared plotting: figures through matplotlib's object API, value colours of the seeds.
+
+Figures are :class:`matplotlib.figure.Figure` objects made directly, so the caller's
+matplotlib backend (a notebook's inline one, say) is never switched or touched.
+"""
 
 from __future__ import annotations
 
@@ -27,25 +31,30 @@ def value_colour(label: str | None, labels: tuple[str, ...] = ()) -> str:
     return _EXTRA[i % len(_EXTRA)]
 
 
-def pyplot() -> Any:
-    """matplotlib.pyplot on the Agg backend."""
-    import matplotlib
+def subplots(nrows: int = 1, ncols: int = 1, *, figsize: tuple[float, float] | None = None,
+             **kwargs: Any) -> tuple[Any, Any]:  # fmt: skip
+    """A new ``(Figure, axes)`` like ``pyplot.subplots``, without pyplot or a backend."""
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
+    fig = Figure(figsize=figsize)
+    return fig, fig.subplots(nrows, ncols, **kwargs)
 
-    return plt
+
+def figure_axes(ax: Any | None, *, figsize: tuple[float, float]) -> tuple[Any, Any]:
+    """``(figure, ax)``: the given axes and their figure, or a new figure with one axes."""
+    if ax is not None:
+        return ax.figure, ax
+    return subplots(figsize=figsize)
 
 
 def save_figure(fig: Any, path: str | Path) -> Path:
-    """Save a figure as PNG atomically and close it."""
+    """Save a figure as PNG atomically."""
     import io
 
     from berenson.io import atomic_open
 
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
-    pyplot().close(fig)
     with atomic_open(path, "wb") as fh:
         fh.write(buf.getvalue())
     return Path(path)

@@ -3,27 +3,81 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
+import math
+import os
+from collections.abc import Callable, Iterable
 
 from berenson.errors import BerensonError
 
 
-def add_model_options(p: argparse.ArgumentParser, *, default_model: str | None = "nm") -> None:
-    """``--model``, ``--seed``, ``--json``, ``--quiet``."""
+def finite_float(
+    low: float | None = None, high: float | None = None, *, low_open: bool = False
+) -> Callable[[str], float]:
+    """An argparse ``type`` for a finite float in ``[low, high]`` (NaN and inf refused).
+
+    argparse prints its error as one line and exits with status 2.
+    """
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+        if not math.isfinite(value):
+            raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
+        if low is not None and (value < low or (low_open and value == low)):
+            raise argparse.ArgumentTypeError(f"must be {'>' if low_open else '>='} {low:g}, got {text}")
+        if high is not None and value > high:
+            raise argparse.ArgumentTypeError(f"must be <= {high:g}, got {text}")
+        return value
+
+    parse.__name__ = "number"  # argparse's message: "invalid number value"
+    return parse
+
+
+def int_in(low: int | None = None, high: int | None = None) -> Callable[[str], int]:
+    """An argparse ``type`` for an integer in ``[low, high]``."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+        if low is not None and value < low:
+            raise argparse.ArgumentTypeError(f"must be >= {low}, got {text}")
+        if high is not None and value > high:
+            raise argparse.ArgumentTypeError(f"must be <= {high}, got {text}")
+        return value
+
+    parse.__name__ = "integer"
+    return parse
+
+
+#: A seed: numpy's generators take non-negative integers.
+seed_int = int_in(0)
+
+
+def add_model_options(
+    p: argparse.ArgumentParser, *, default_model: str | None = "nm", seed: bool = True
+) -> None:
+    """``--model``, ``--seed`` (when it changes something), ``--json``, ``--quiet``."""
     p.add_argument("--model", choices=("nm", "om"), default=default_model,
                    help="nm: normalisation + competition (default); om: the old model")  # fmt: skip
-    p.add_argument("--seed", type=int, default=0, help="seed of the learning order (default 0)")
-    p.add_argument("--json", metavar="PATH", help="write the results as JSON")
+    if seed:
+            p.add_argument("--seed", type=seed_int, default=0, help="seed of the learning order (default 0)")
+    p.add_argument("--json", metavar="PATH", help="write the results as JSON ('-': standard output)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
 def add_test_options(p: argparse.ArgumentParser) -> None:
     """``--tolerance``, ``--plots``."""
-    p.add_argument("--tolerance", type=float, default=30.0, metavar="PX",
+    p.add_argument("--tolerance", type=finite_float(0), default=30.0, metavar="PX",
                    help="located if within this many pixels of the true centre (default 30)")  # fmt: skip
     p.add_argument(
         "--plots", metavar="DIR", help="write Figure 8, Figure 9 and example images here"
     )
+    p.add_argument("--force", action="store_true",
+                   help="write the plots into a non-empty --plots folder (replacing only them)")  # fmt: skip
 
 
 def add_brain_options(p: argparse.ArgumentParser) -> None:
@@ -31,9 +85,12 @@ def add_brain_options(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("model parameters")
     g.add_argument("--labels", metavar="A,B,...",
                    help="the value set (default: the four emotional values, or the labels found)")  # fmt: skip
-    g.add_argument("--normalisation-a", type=float, metavar="A", help="normalisation constant A")
-    g.add_argument("--sigma", type=float, metavar="NEURONS", help="where-channel Gaussian sd")
-    g.add_argument("--eps1", type=float, help="learning rate of the conditioning (default 0.3)")
+    g.add_argument("--normalisation-a", type=finite_float(), metavar="A",
+                   help="normalisation constant A")  # fmt: skip
+    g.add_argument("--sigma", type=finite_float(), metavar="NEURONS",
+                   help="where-channel Gaussian sd")  # fmt: skip
+    g.add_argument("--eps1", type=finite_float(),
+                   help="learning rate of the conditioning (default 0.3)")  # fmt: skip
     g.add_argument("--field", choices=("separable", "joint"),
                    help="where channel: separable x then y (the seeds, default) or joint 2-D")  # fmt: skip
     g.add_argument("--when-full", choices=("redundant", "adapt", "replace", "associate", "freeze"),
@@ -78,16 +135,38 @@ def parse_labels(args: argparse.Namespace) -> tuple[str, ...] | None:
     return labs
 
 
-def check_output_path(path: str | None, option: str) -> None:
-    """Fail early (before any work) if an output path cannot be written."""
-    if not path:
-        return
-    p = Path(path)
-    if p.is_dir():
-        raise BerensonError(f"{option} must be a file path, not a folder", path=p)
-    parent = p.parent if str(p.parent) else Path(".")
-    if parent.exists() and not parent.is_dir():
-        raise BerensonError(f"{option}: parent is not a folder", path=parent)
+def check_outputs(
+    outputs: Iterable[tuple[str | os.PathLike[str] | None, str]],
+    *,
+    inputs: Iterable[str | os.PathLike[str] | None] = (),
+    stdout_ok: tuple[str, ...] = ("--json",),
+) -> None:
+    """The output policy for output files, applied before any work (see berenson.io).
+
+    ``outputs`` are ``(path, option)`` pairs; ``-`` is standard output for the options in
+    ``stdout_ok``.
+    """
+    from berenson.io import check_distinct_outputs, check_output_file
+
+    outputs = list(outputs)
+    inputs = list(inputs)
+    for path, option in outputs:
+        check_output_file(path, option, inputs=inputs, allow_stdout=option in stdout_ok)
+    check_distinct_outputs(outputs)
+
+
+def check_output_path(path: str | None, option: str, *, inputs: Iterable[str | None] = ()) -> None:
+    """Fail early (before any work) if an output file cannot be written (one path)."""
+    check_outputs([(path, option)], inputs=inputs)
+
+
+def prepare_plots(args: argparse.Namespace) -> None:
+    """Check and create the ``--plots`` folder before any work (the output policy)."""
+    if getattr(args, "plots", None):
+        from berenson.io import prepare_output_dir
+
+        prepare_output_dir(args.plots, "--plots", force=getattr(args, "force", False),
+                           command=getattr(args, "command", "test"))  # fmt: skip
 
 
 def print_summaries(summaries: list[dict], *, title: str) -> None:

@@ -9,7 +9,8 @@ from berenson.commands._common import (
     add_model_options,
     add_test_options,
     brain_params,
-    check_output_path,
+    check_outputs,
+    prepare_plots,
     parse_labels,
 )
 
@@ -30,8 +31,9 @@ def run(args: argparse.Namespace) -> int:
     from berenson.experiments.annotations import check_labels, infer_labels, read_annotations
     from berenson.experiments.recognition import learn_brain
 
-    for path, opt in ((args.json, "--json"), (args.output, "--output")):
-        check_output_path(path, opt)
+    check_outputs([(args.json, "--json"), (args.output, "--output")],
+                  inputs=[args.learn_csv, args.test_csv])  # fmt: skip
+    prepare_plots(args)
     learn_rows = read_annotations(args.learn_csv)
     test_rows = read_annotations(args.test_csv, require_centre=True)
     labels = parse_labels(args) or infer_labels(learn_rows)

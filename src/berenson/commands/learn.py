@@ -8,7 +8,7 @@ from berenson.commands._common import (
     add_brain_options,
     add_model_options,
     brain_params,
-    check_output_path,
+    check_outputs,
     parse_labels,
 )
 
@@ -27,8 +27,7 @@ def run(args: argparse.Namespace) -> int:
     from berenson.experiments.recognition import learn_brain
     from berenson.io import write_json
 
-    check_output_path(args.output, "--output")
-    check_output_path(args.json, "--json")
+    check_outputs([(args.output, "--output"), (args.json, "--json")], inputs=[args.learn_csv])
     rows = read_annotations(args.learn_csv)
     brain = learn_brain(rows, args.learn_csv, params=brain_params(args), labels=parse_labels(args),
                         rng=args.seed, progress=not args.quiet)  # fmt: skip

@@ -4,7 +4,12 @@ from __future__ import annotations
 
 import argparse
 
-from berenson.commands._common import add_model_options, add_test_options, check_output_path
+from berenson.commands._common import (
+    add_model_options,
+    add_test_options,
+    check_outputs,
+    prepare_plots,
+)
 
 HELP = "test a learned brain on annotated images and print the recognition figures"
 
@@ -12,7 +17,7 @@ HELP = "test a learned brain on annotated images and print the recognition figur
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("brain", metavar="BRAIN.npz")
     p.add_argument("test_csv", metavar="TEST.csv")
-    add_model_options(p, default_model=None)
+    add_model_options(p, default_model=None, seed=False)  # testing draws nothing at random
     add_test_options(p)
 
 
@@ -20,7 +25,8 @@ def run(args: argparse.Namespace) -> int:
     from berenson.brain import Brain
     from berenson.experiments.annotations import read_annotations
 
-    check_output_path(args.json, "--json")
+    check_outputs([(args.json, "--json")], inputs=[args.brain, args.test_csv])
+    prepare_plots(args)
     brain = Brain.load(args.brain)
     rows = read_annotations(args.test_csv, require_centre=True)
     model = args.model or brain.params.model
@@ -37,11 +43,11 @@ def report(brain, rows, args: argparse.Namespace, model: str, *, source: dict) -
     ev = evaluate(brain, rows, args.test_csv, models=models, tolerance_px=args.tolerance,
                   progress=not args.quiet, n_examples=6 if args.plots else 0)  # fmt: skip
     summaries = [ev.summary(m) for m in models]
-    print_summaries(summaries, title=f"berenson test: {args.test_csv}")
+    print_summaries(summaries, title=f"berenson {getattr(args, 'command', 'test')}: {args.test_csv}")
     if args.json:
         out = dict(summaries[0])
         out.update(source)
-        out.update({"test_csv": str(args.test_csv), "seed": args.seed, "labels": list(brain.labels),
+        out.update({"test_csv": str(args.test_csv), "seed": getattr(args, "seed", None), "labels": list(brain.labels),
                     "neurons": brain.n_neurons})  # fmt: skip
         if len(summaries) > 1:
             out["other_models"] = {s["model"]: s for s in summaries[1:]}

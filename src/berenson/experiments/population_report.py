@@ -186,13 +186,12 @@ def plot_figures(mats: dict[str, np.ndarray], cap: int, folder: Path) -> dict[st
     """Figures 16/18 (mean and SD of the per-image average iteration, per population) and
     17/19 (mean of the per-image minimum), plus per-image MAD of P1 vs P2."""
     from berenson.experiments.population_stats import capped, mad
-    from berenson.plotting import pyplot, save_figure
+    from berenson.plotting import save_figure, subplots
 
-    plt = pyplot()
     its = {p: capped(m, cap) for p, m in mats.items()}
     colours = {"P": "#7f7f7f", "P1": "#1f4fe0", "P2": "#e41a1c"}
     out = {}
-    fig, ax = plt.subplots(figsize=(4.5, 3.5))
+    fig, ax = subplots(figsize=(4.5, 3.5))
     # bar: mean over images of the robots' average; error bar: the table's "Deviation"
     # (mean over images of the SD across robots), the diversity the seed compares
     means = [its[p].mean(axis=0).mean() for p in POPS]
@@ -201,12 +200,12 @@ def plot_figures(mats: dict[str, np.ndarray], cap: int, folder: Path) -> dict[st
     ax.set_ylabel("iteration of matching")
     ax.set_title("Mean iteration and deviation (cf. Fig. 16/18)")
     out["fig_mean"] = save_figure(fig, folder / "fig_mean_iterations.png")
-    fig, ax = plt.subplots(figsize=(4.5, 3.5))
+    fig, ax = subplots(figsize=(4.5, 3.5))
     ax.bar(POPS, [its[p].min(axis=0).mean() for p in POPS], color=[colours[p] for p in POPS])
     ax.set_ylabel("mean of per-image minimum iteration")
     ax.set_title("Mean of the minimum iteration (cf. Fig. 17/19)")
     out["fig_min"] = save_figure(fig, folder / "fig_min_iterations.png")
-    fig, ax = plt.subplots(figsize=(4.5, 4))
+    fig, ax = subplots(figsize=(4.5, 4))
     m1, m2 = mad(its["P1"], axis=0), mad(its["P2"], axis=0)
     ax.scatter(m1, m2, s=14, color="#333333")
     top = max(float(np.max(m1, initial=0)), float(np.max(m2, initial=0)), 1.0)

@@ -7,14 +7,13 @@ from pathlib import Path
 import numpy as np
 
 from berenson.experiments.recognition import Evaluation
-from berenson.plotting import pyplot, save_figure, value_colour
+from berenson.plotting import save_figure, subplots, value_colour
 
 
 def figure8(ev: Evaluation, path: str | Path) -> Path:
     """Histograms of the position error over recognised images, OM (top) vs NM (bottom)."""
-    plt = pyplot()
     models = [m for m in ("om", "nm") if m in ev.results]
-    fig, axes = plt.subplots(len(models), 1, figsize=(7, 2.8 * len(models)), squeeze=False)
+    fig, axes = subplots(len(models), 1, figsize=(7, 2.8 * len(models)), squeeze=False)
     bins = np.arange(0, 330, 10)
     for ax, m in zip(axes[:, 0], models, strict=True):
         err = np.array([r.error_px for r in ev.results[m] if r.label_ok], dtype=float)
@@ -33,11 +32,10 @@ def figure8(ev: Evaluation, path: str | Path) -> Path:
 
 def figure9(ev: Evaluation, path: str | Path, *, model: str = "nm") -> Path:
     """Per-object label and located rates (bar chart)."""
-    plt = pyplot()
     s = ev.summary(model)["per_object"]
     names = sorted(s)
     x = np.arange(len(names))
-    fig, ax = plt.subplots(figsize=(max(6, 0.6 * len(names) + 2), 3.5))
+    fig, ax = subplots(figsize=(max(6, 0.6 * len(names) + 2), 3.5))
     ax.bar(x - 0.2, [s[n]["label"] * 100 for n in names], 0.4, label="label right")
     ax.bar(x + 0.2, [s[n]["located"] * 100 for n in names], 0.4, label="label right and located")
     ax.set_xticks(x, names, rotation=45, ha="right", fontsize=8)
@@ -52,14 +50,14 @@ def figure9(ev: Evaluation, path: str | Path, *, model: str = "nm") -> Path:
 def example_image(image: np.ndarray, answer, truth_xy, truth_label: str, path: str | Path) -> Path:
     """An image with its focus points drawn in the colour of their value, truth and answer."""
     import cv2
+    from matplotlib.patches import Circle
 
-    plt = pyplot()
     frame = cv2.resize(np.asarray(image), (320, 240)) if image.shape[:2] != (240, 320) else image
-    fig, ax = plt.subplots(figsize=(4.8, 3.8))
+    fig, ax = subplots(figsize=(4.8, 3.8))
     ax.imshow(frame, cmap="gray", vmin=0, vmax=255)
     for (x, y), name in zip(answer.points, answer.point_label_names(), strict=True):
         ax.add_patch(
-            plt.Circle((x, y), 6, fill=False, lw=2, color=value_colour(name, answer.labels))
+            Circle((x, y), 6, fill=False, lw=2, color=value_colour(name, answer.labels))
         )
     ax.plot(*truth_xy, "+", color="lime", ms=14, mew=2, label=f"truth: {truth_label}")
     if answer.position is not None:

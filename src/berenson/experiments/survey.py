@@ -204,14 +204,16 @@ def table4_markdown(result: dict[str, Any], *, seed: bool = False) -> str:
     return text
 
 
-def table4_figure(result: dict[str, Any], path: str | os.PathLike[str]) -> Path:
-    """Bars of each group's mean answer per question with SEM error bars, the p-value above
-    (a PNG for people; the numbers are in the table). Returns the path written."""
-    from berenson.plotting import pyplot, save_figure
+def plot_table4(result: dict[str, Any], *, ax: Any | None = None) -> Any:
+    """Bars of each group's mean answer per question with SEM error bars, the p-value above.
 
-    plt = pyplot()
+    Draws on ``ax`` if given (a notebook's axes, say), else on a new figure; returns the
+    :class:`matplotlib.figure.Figure`.
+    """
+    from berenson.plotting import figure_axes
+
     groups, qs = result["groups"], list(result["questions"])
-    fig, ax = plt.subplots(figsize=(max(3.5, 1.3 * len(qs) + 1.5), 3.4))
+    fig, ax = figure_axes(ax, figsize=(max(3.5, 1.3 * len(qs) + 1.5), 3.4))
     width = 0.8 / max(len(groups), 1)
     x = np.arange(len(qs))
     for k, g in enumerate(groups):
@@ -228,4 +230,11 @@ def table4_figure(result: dict[str, Any], path: str | os.PathLike[str]) -> Path:
     ax.set_ylabel("answer (1 = never .. 5 = always)")
     ax.set_title(f"Survey, mean +- SEM ({result.get('test', 'student')} test)")
     ax.legend(fontsize=8, loc="lower right")
-    return save_figure(fig, Path(path))
+    return fig
+
+
+def table4_figure(result: dict[str, Any], path: str | os.PathLike[str]) -> Path:
+    """:func:`plot_table4` as a PNG for people (the numbers are in the table); the path."""
+    from berenson.plotting import save_figure
+
+    return save_figure(plot_table4(result), Path(path))

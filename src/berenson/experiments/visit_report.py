@@ -59,15 +59,13 @@ def _map_image(result: VisitResult) -> np.ndarray:
 
 
 def _timeline_png(result: VisitResult, path: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     from matplotlib.colors import ListedColormap
+
+    from berenson.plotting import subplots
 
     tl = result.timeline
     t = tl["t_s"]
-    fig, axes = plt.subplots(
+    fig, axes = subplots(
         3, 1, figsize=(10, 6.5), sharex=True, gridspec_kw={"height_ratios": [1, 3, 1.2]}
     )
     cols = [np.array(VALUE_RGB[EXPRESSION_VALUE[e]]) / 255 for e in EXPRESSIONS]
@@ -117,7 +115,6 @@ def _timeline_png(result: VisitResult, path: Path) -> None:
 
     with atomic_open(path, "wb") as fh:
         fig.savefig(fh, format="png", dpi=90)
-    plt.close(fig)
 
 
 def _snapshot_image(snap: dict[str, Any]) -> np.ndarray:
@@ -216,7 +213,7 @@ def write_seeds_report(agg: dict[str, Any], out_dir: str | Path) -> dict[str, Pa
     import io
 
     from berenson.experiments.visit import SEED_COLUMNS
-    from berenson.plotting import VALUE_COLOURS, pyplot, save_figure
+    from berenson.plotting import VALUE_COLOURS, save_figure, subplots
 
     out = Path(out_dir)
     files = {"json": out / "seeds.json", "csv": out / "seeds.csv", "png": out / "seeds.png", "html": out / "seeds.html"}  # fmt: skip
@@ -228,10 +225,9 @@ def write_seeds_report(agg: dict[str, Any], out_dir: str | Path) -> dict[str, Pa
         w.writerow({k: ("" if r[k] is None else r[k]) for k in SEED_COLUMNS})
     write_text(files["csv"], buf.getvalue())
 
-    plt = pyplot()
     rows = agg["per_seed"]
     x = np.arange(len(rows))
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 3.4))
+    fig, (a1, a2) = subplots(1, 2, figsize=(10, 3.4))
     a1.bar(
         x - 0.2,
         [r["time_near_liked_s"] for r in rows],

@@ -1,0 +1,7 @@
+"""``python -m berenson``: the same as the ``berenson`` command."""
+
+import sys
+
+from berenson.cli import main
+
+sys.exit(main())
