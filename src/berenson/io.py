@@ -1,7 +1,7 @@
 """Safe file input and output: the one output policy, input limits, atomic writes.
 
 Output policy (docs/reliability.md): every output path is checked before any work
-(:func:`check_output_file`, :func:`prepare_output_dir`); a symlink is written through (its
+(:func:`check_output_file`, :func:`check_output_dir`); a symlink is written through (its
 target is replaced atomically, the link stays); FIFOs, devices and sockets are refused; an
 output that is also an input is refused; files are written to a temporary file beside the
 target and renamed over it, and temporary files left by a killed run are removed by the next
@@ -160,13 +160,13 @@ def check_output_file(
             )
     parent = real.parent
     if not parent.exists():
-        raise BerensonError(
-            f"{option}: folder {parent} does not exist (create it first)", path=p
-        )
+        raise BerensonError(f"{option}: folder {parent} does not exist (create it first)", path=p)
     if not parent.is_dir():
         raise BerensonError(f"{option}: {parent} is not a folder", path=p)
     if not os.access(parent, os.W_OK | os.X_OK):
-        raise BerensonError(f"{option}: cannot write in folder {parent} (permission denied)", path=p)
+        raise BerensonError(
+            f"{option}: cannot write in folder {parent} (permission denied)", path=p
+        )
     for src in inputs:
         if src is not None and str(src) not in ("", "-") and Path(src).exists():
             if _same_file(Path(src), real):
@@ -188,22 +188,22 @@ def check_distinct_outputs(outputs: Sequence[tuple[str | os.PathLike[str] | None
         seen[key] = option
 
 
-def prepare_output_dir(
+def check_output_dir(
     path: str | os.PathLike[str], option: str, *, force: bool, command: str,
-    resume_marker: str | None = None,
+    resume_marker: tuple[str, ...] = (),
 ) -> Path:  # fmt: skip
-    """Check (before any work) and create an output folder; returns it.
+    """Check an output folder before any work (it is created, with its parents, by the
+    first file written in it); returns it.
 
-    A new folder is created with its parents. An existing folder must be empty, or ``force``
-    given (then the command replaces only its own files; other files stay), or hold
-    ``resume_marker`` (an earlier run of the same command, which it resumes). Temporary
-    files left by a killed run are removed.
+    An existing folder must be empty, or ``force`` given (then the command replaces only its
+    own files; other files stay), or hold a file matching one of the ``resume_marker``
+    patterns (an earlier run of the same command, which it resumes). Temporary files left there by a killed run are removed.
 
     Raises
     ------
     BerensonError
-        If the path is a file or special file, a non-empty folder without ``force``, or cannot
-        be created or written.
+        If the path is a file or special file, a non-empty folder without ``force``, or
+        cannot be created or written.
     """
     out = Path(path)
     if out.exists() and not out.is_dir():
@@ -211,22 +211,22 @@ def prepare_output_dir(
     if out.is_dir():
         remove_stale_temp_files(out)
         busy = any(True for _ in out.iterdir())
-        resumable = resume_marker is not None and (out / resume_marker).is_file()
+        resumable = any(f.is_file() for pat in resume_marker for f in out.glob(pat))
         if busy and not force and not resumable:
             raise BerensonError(
                 f"{option}: folder is not empty; use --force to replace {command}'s files in it "
                 f"(other files are left alone)",
                 path=out,
             )
+        writable = out
     else:
-        try:
-            out.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:
-            raise BerensonError(
-                f"{option}: cannot create folder ({exc.strerror})", path=out
-            ) from None
-    if not os.access(out, os.W_OK | os.X_OK):
-        raise BerensonError(f"{option}: cannot write in this folder (permission denied)", path=out)
+        writable = Path(os.path.abspath(out)).parent
+        while not writable.exists():
+            writable = writable.parent
+        if not writable.is_dir():
+            raise BerensonError(f"{option}: {writable} is not a folder", path=out)
+    if not os.access(writable, os.W_OK | os.X_OK):
+        raise BerensonError(f"{option}: cannot write in {writable} (permission denied)", path=out)
     return out
 
 

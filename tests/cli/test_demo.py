@@ -8,16 +8,14 @@ from berenson.cli import main
 
 
 def test_demo_writes_report(tmp_path, capsys) -> None:
-    # One run also covers the missing SSC-32 port: one warning, the simulated head goes on.
+    # One run also covers a working SSC-32 port (pyserial's loop:// URL): the summary says so.
     out = tmp_path / "demo"
-    port = str(tmp_path / "ttyUSB7")
-    rc = main(["demo", "--minutes", "0.15", "--seed", "3", "--vision-hz", "5", "--quiet", "--head-port", port, "--out", str(out)])  # fmt: skip
+    rc = main(["demo", "--minutes", "0.15", "--seed", "3", "--vision-hz", "5", "--quiet", "--head-port", "loop://", "--out", str(out)])  # fmt: skip
     assert rc == 0
     cap = capsys.readouterr()
     assert "approach ratio" in cap.out and "collisions" in cap.out
-    assert "ttyUSB7" in cap.err and "simulated head" in cap.err
     s = json.loads((out / "summary.json").read_text())
-    assert s["head"] == "simulated"
+    assert s["head"] == "SSC-32 on loop://"
     for key in (
         "approach_ratio",
         "expression_agreement",

@@ -54,7 +54,11 @@ def format_move(
 
 
 class SSC32:
-    """An SSC-32 on a serial port (pyserial). Errors become :class:`BerensonError`."""
+    """An SSC-32 on a serial port (pyserial). Errors become :class:`BerensonError`.
+
+    ``port`` is a device (``/dev/ttyUSB0``) or any pyserial URL (``loop://``,
+    ``socket://127.0.0.1:PORT``, ``rfc2217://...``), opened with ``serial.serial_for_url``.
+    """
 
     def __init__(
         self,
@@ -70,7 +74,7 @@ class SSC32:
         self.port = port
         self.min_us, self.max_us = min_us, max_us
         try:
-            self._serial = serial.Serial(
+            self._serial = serial.serial_for_url(
                 port, baudrate=baudrate, timeout=timeout_s, write_timeout=timeout_s
             )
         except (serial.SerialException, OSError, ValueError) as exc:
@@ -140,6 +144,8 @@ class HeadOutput:
         self.device: SSC32 | None = None
         self.log: list[tuple[float, dict[int, int], int | None]] = []
         self.messages: list[str] = []
+        self.moves_sent = 0
+        self._closed = False
         if port is not None:
             try:
                 self.device = opener(port, min_us=min_us, max_us=max_us)
@@ -148,7 +154,7 @@ class HeadOutput:
 
     @property
     def simulated(self) -> bool:
-        """True when no hardware is driven."""
+        """True when no hardware is driven (never opened, or lost); still right after close."""
         return self.device is None
 
     def _fallback(self, why: str) -> None:
@@ -168,14 +174,15 @@ class HeadOutput:
             for c, v in positions_us.items()
         }
         self.log.append((t_s, clamped, time_ms))
-        if self.device is not None:
+        if self.device is not None and not self._closed:
             try:
                 self.device.move(clamped, time_ms=time_ms)
+                self.moves_sent += 1
             except BerensonError as exc:
                 self._fallback(str(exc))
 
     def close(self) -> None:
-        """Release the hardware, if any."""
-        if self.device is not None:
+        """Release the hardware, if any (``simulated`` keeps telling what was driven)."""
+        if self.device is not None and not self._closed:
             self.device.close()
-            self.device = None
+        self._closed = True

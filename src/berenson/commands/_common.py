@@ -26,7 +26,9 @@ def finite_float(
         if not math.isfinite(value):
             raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
         if low is not None and (value < low or (low_open and value == low)):
-            raise argparse.ArgumentTypeError(f"must be {'>' if low_open else '>='} {low:g}, got {text}")
+            raise argparse.ArgumentTypeError(
+                f"must be {'>' if low_open else '>='} {low:g}, got {text}"
+            )
         if high is not None and value > high:
             raise argparse.ArgumentTypeError(f"must be <= {high:g}, got {text}")
         return value
@@ -64,8 +66,12 @@ def add_model_options(
     p.add_argument("--model", choices=("nm", "om"), default=default_model,
                    help="nm: normalisation + competition (default); om: the old model")  # fmt: skip
     if seed:
-            p.add_argument("--seed", type=seed_int, default=0, help="seed of the learning order (default 0)")
-    p.add_argument("--json", metavar="PATH", help="write the results as JSON ('-': standard output)")
+        p.add_argument(
+            "--seed", type=seed_int, default=0, help="seed of the learning order (default 0)"
+        )
+    p.add_argument(
+        "--json", metavar="PATH", help="write the results as JSON ('-': standard output)"
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -161,11 +167,11 @@ def check_output_path(path: str | None, option: str, *, inputs: Iterable[str | N
 
 
 def prepare_plots(args: argparse.Namespace) -> None:
-    """Check and create the ``--plots`` folder before any work (the output policy)."""
+    """Check the ``--plots`` folder before any work (the output policy)."""
     if getattr(args, "plots", None):
-        from berenson.io import prepare_output_dir
+        from berenson.io import check_output_dir
 
-        prepare_output_dir(args.plots, "--plots", force=getattr(args, "force", False),
+        check_output_dir(args.plots, "--plots", force=getattr(args, "force", False),
                            command=getattr(args, "command", "test"))  # fmt: skip
 
 

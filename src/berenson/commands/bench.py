@@ -21,9 +21,11 @@ def run(args: argparse.Namespace) -> int:
     from rich.table import Table
 
     from berenson.bench import all_benchmarks
+    from berenson.commands._common import check_outputs
     from berenson.errors import BerensonError
     from berenson.io import write_json
 
+    check_outputs([(args.json, "--json")])
     benches = all_benchmarks()
     if args.list:
         for name in benches:

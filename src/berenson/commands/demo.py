@@ -46,6 +46,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--repeat", type=int, default=1, metavar="N",
         help="visit N times with seeds SEED..SEED+N-1 (reports in DIR/seed_K, pooled in DIR/seeds.html)",
     )  # fmt: skip
+    p.add_argument("--force", action="store_true",
+                   help="write into a non-empty --out folder (replacing only the demo's files)")  # fmt: skip
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -59,6 +61,15 @@ def run(args: argparse.Namespace) -> int:
         raise BerensonError(f"must be in (0, 600], got {args.minutes:g}", path="--minutes")
     if not (math.isfinite(args.vision_hz) and 0 < args.vision_hz <= 60):
         raise BerensonError(f"must be in (0, 60], got {args.vision_hz:g}", path="--vision-hz")
+    if not 1 <= args.repeat <= 1000:
+        raise BerensonError(f"must be in [1, 1000], got {args.repeat}", path="--repeat")
+    from berenson.io import check_output_dir
+
+    check_output_dir(args.out, "--out", force=args.force, command="demo")
+    if args.head_port is not None:  # a port named but not there is an error, not a fallback
+        from berenson.body.ssc32 import SSC32
+
+        SSC32(args.head_port).close()
     museum = None
     if args.museum is not None:
         from berenson.world.museum import load_museum
@@ -75,8 +86,6 @@ def run(args: argparse.Namespace) -> int:
     def warn(msg: str) -> None:
         console.print(f"[yellow]berenson: warning: {msg}[/yellow]")
 
-    if not 1 <= args.repeat <= 1000:
-        raise BerensonError(f"must be in [1, 1000], got {args.repeat}", path="--repeat")
     seeds = [args.seed + k for k in range(args.repeat)]
     quiet = args.quiet or not console.is_terminal
     summaries = []

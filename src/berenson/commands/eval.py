@@ -10,8 +10,8 @@ from berenson.commands._common import (
     add_test_options,
     brain_params,
     check_outputs,
-    prepare_plots,
     parse_labels,
+    prepare_plots,
 )
 
 HELP = "learn from one annotated set and test on another (learn + test)"

@@ -58,6 +58,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="write tables (CSV, markdown), plots, HTML and per-robot results here; "
                         "a killed run resumes from it")  # fmt: skip
     r.add_argument("--fresh", action="store_true", help="discard earlier robot results in --out")
+    r.add_argument("--force", action="store_true",
+                   help="write into a non-empty --out folder that is not an earlier population "
+                        "run (replacing only the population's files)")  # fmt: skip
     r.add_argument("--json", metavar="PATH", help="write the population JSON here")
     r.add_argument("--sweep", metavar="FIELD=V1,V2,...",
                    help="run once per value of a protocol field (e.g. eps1_t2=0.3,0.6,0.9); "
@@ -128,10 +131,15 @@ def run(args: argparse.Namespace) -> int:
 
             options.append(("frontend", FrontEndParams(view_source=args.view_source)))
         spec = pop.RobotSpec(options=tuple(options))
+    from berenson.commands._common import check_outputs
+    from berenson.io import check_output_dir
+
+    check_outputs([(args.json, "--json")], inputs=[args.lab, args.museum, args.tests])
+    out = None
+    if args.out:  # an earlier run (its manifest) is resumed, anything else needs --force
+        out = check_output_dir(args.out, "--out", force=args.force, command="population",
+                               resume_marker=("manifest.json", "*/manifest.json"))  # fmt: skip
     data = _study(args)
-    out = Path(args.out) if args.out else None
-    if out is not None and out.exists() and not out.is_dir():
-        raise BerensonError("--out must be a folder", path=out)
     runs: list[tuple[str, object, pop.PopulationParams, Path | None]] = [("", None, params, out)]
     if args.sweep:
         name, values = pop.parse_sweep(args.sweep)

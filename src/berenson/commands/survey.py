@@ -14,13 +14,18 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--groups", metavar="A,B", help="the two groups to compare, in this order")
     p.add_argument("--test", choices=("student", "welch", "mannwhitney"), default="student",
                    help="two-group test (student: the seed's, default)")  # fmt: skip
-    p.add_argument("--json", metavar="PATH", help="write the results as JSON")
+    p.add_argument(
+        "--json", metavar="PATH", help="write the results as JSON ('-': standard output)"
+    )
     p.add_argument("--out", metavar="DIR", help="write table4.csv, table4.md and table4.png here")
+    p.add_argument("--force", action="store_true",
+                   help="write into a non-empty --out folder (replacing only the table4 files)")  # fmt: skip
 
 
 def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
+    from berenson.commands._common import check_outputs
     from berenson.experiments.population_report import clean_json
     from berenson.experiments.survey import (
         EXAMPLE,
@@ -30,9 +35,12 @@ def run(args: argparse.Namespace) -> int:
         table4_figure,
         table4_markdown,
     )
-    from berenson.io import write_json, write_text
+    from berenson.io import check_output_dir, write_json, write_text
 
     path = Path(args.answers) if args.answers else EXAMPLE
+    check_outputs([(args.json, "--json")], inputs=[path])
+    if args.out:
+        check_output_dir(args.out, "--out", force=args.force, command="survey")
     groups = [g.strip() for g in args.groups.split(",")] if args.groups else None
     answers = read_answers(path, groups=groups)
     result = analyse_survey(answers, SurveyParams(test=args.test))

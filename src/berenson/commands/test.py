@@ -43,7 +43,9 @@ def report(brain, rows, args: argparse.Namespace, model: str, *, source: dict) -
     ev = evaluate(brain, rows, args.test_csv, models=models, tolerance_px=args.tolerance,
                   progress=not args.quiet, n_examples=6 if args.plots else 0)  # fmt: skip
     summaries = [ev.summary(m) for m in models]
-    print_summaries(summaries, title=f"berenson {getattr(args, 'command', 'test')}: {args.test_csv}")
+    print_summaries(
+        summaries, title=f"berenson {getattr(args, 'command', 'test')}: {args.test_csv}"
+    )
     if args.json:
         out = dict(summaries[0])
         out.update(source)

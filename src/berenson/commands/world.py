@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+from berenson.commands._common import finite_float, int_in, seed_int
+
 HELP = "draw the simulated museum: top-down map and camera views (PNG + JSON index)"
 
 
@@ -19,14 +21,17 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--hang", metavar="FOLDER", help="hang this folder of images on the default floor plan"
     )
     p.add_argument(
-        "--seed", type=int, default=0, help="seed for visitors and camera noise (default 0)"
+        "--seed", type=seed_int, default=0, help="seed for visitors and camera noise (default 0)"
     )
     p.add_argument(
-        "--views", type=int, default=6, help="how many artworks to photograph (default 6)"
-    )
+        "--views", type=int_in(0, 1000), default=6,
+        help="how many artworks to photograph (default 6)",
+    )  # fmt: skip
+    p.add_argument("--force", action="store_true",
+                   help="write into a non-empty --out folder (replacing only world's files)")  # fmt: skip
     p.add_argument(
         "--walk-s",
-        type=float,
+        type=finite_float(0, 3600),
         default=60.0,
         help="seconds of route walk drawn on the map (default 60)",
     )
@@ -34,7 +39,6 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     import math
-    from pathlib import Path
 
     import numpy as np
     from rich.console import Console
@@ -51,9 +55,9 @@ def run(args: argparse.Namespace) -> int:
         raise BerensonError(f"--views must be >= 0, got {args.views}")
     if not math.isfinite(args.walk_s) or args.walk_s < 0:
         raise BerensonError(f"--walk-s must be >= 0, got {args.walk_s}")
-    out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise BerensonError("exists and is not a folder", path=out)
+    from berenson.io import check_output_dir
+
+    out = check_output_dir(args.out, "--out", force=args.force, command="world")
     # Build everything that can fail on user input before writing anything.
     if args.museum:
         museum = load_museum(args.museum)

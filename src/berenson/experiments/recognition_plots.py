@@ -56,9 +56,7 @@ def example_image(image: np.ndarray, answer, truth_xy, truth_label: str, path: s
     fig, ax = subplots(figsize=(4.8, 3.8))
     ax.imshow(frame, cmap="gray", vmin=0, vmax=255)
     for (x, y), name in zip(answer.points, answer.point_label_names(), strict=True):
-        ax.add_patch(
-            Circle((x, y), 6, fill=False, lw=2, color=value_colour(name, answer.labels))
-        )
+        ax.add_patch(Circle((x, y), 6, fill=False, lw=2, color=value_colour(name, answer.labels)))
     ax.plot(*truth_xy, "+", color="lime", ms=14, mew=2, label=f"truth: {truth_label}")
     if answer.position is not None:
         ax.plot(*answer.position, "x", color=value_colour(answer.label, answer.labels), ms=12,
