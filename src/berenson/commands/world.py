@@ -47,7 +47,7 @@ def run(args: argparse.Namespace) -> int:
     from berenson.body.robot import Pose, wrap_angle
     from berenson.errors import BerensonError
     from berenson.io import write_image, write_json
-    from berenson.world.museum import default_museum, hang_folder, load_museum, museum_to_dict
+    from berenson.world.museum import default_museum, hang_folder, load_museum, museum_file_dict
     from berenson.world.render import draw_map, save_map
     from berenson.world.sim import SimRobot
 
@@ -162,8 +162,8 @@ def run(args: argparse.Namespace) -> int:
             files.append(
                 {"file": "views.png", "kind": "contact sheet", "views": [n for n, _ in poses]}
             )
-    write_json(out / "museum.json", museum_to_dict(museum))
-    files.append({"file": "museum.json", "kind": "floor plan"})
+    write_json(out / "museum.json", museum_file_dict(museum))  # demo --museum reads it
+    files.append({"file": "museum.json", "kind": "museum file (berenson demo --museum)"})
     write_json(out / "index.json", {"museum": museum.name, "seed": args.seed, "files": files})
     console.print(f"wrote {len(files) + 1} files to {out} (index.json)")
     return 0

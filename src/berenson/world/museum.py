@@ -279,6 +279,8 @@ class _Checker:
         v = d[key]
         if not isinstance(v, list):
             raise self.fail(key, f"must be a list, got {type(v).__name__}")
+        if len(v) > MAX_ITEMS:
+            raise self.fail(key, f"{len(v)} items, more than the limit of {MAX_ITEMS}")
         return v
 
     def string(self, d: dict, key: str, where: str, default: str | None = None) -> str:
@@ -299,6 +301,66 @@ _TOP_KEYS = {
 }  # fmt: skip
 
 
+#: Limits on a museum file, checked before anything is allocated (docs/reliability.md).
+MAX_SIDE_M = 200.0  # the map is drawn at 20 px/m: 200 m is a 4000-pixel-wide image
+MAX_ITEMS = 10_000  # walls, artworks, rooms, ... each
+MAX_MUSEUM_FILE_BYTES = 4 * 1024 * 1024
+MAX_YAML_NODES = 200_000  # an alias bomb expands to billions
+MAX_YAML_DEPTH = 50
+
+
+def _safe_yaml(text: str, path: Path) -> Any:
+    """``yaml.safe_load`` with limits on the node count (aliases counted each time they are
+    used) and the nesting depth, checked on the parsed node graph before building objects."""
+    import yaml
+
+    try:
+        node = yaml.compose(text, Loader=yaml.SafeLoader)
+    except RecursionError:
+        raise BerensonError(f"YAML nested too deeply (limit {MAX_YAML_DEPTH})", path=path) from None
+    if node is None:
+        return None
+    count = 0
+    stack: list[tuple[Any, int]] = [(node, 1)]
+    while stack:
+        n, depth = stack.pop()
+        count += 1
+        if count > MAX_YAML_NODES:
+            raise BerensonError(
+                f"YAML expands to more than {MAX_YAML_NODES:,} values (aliases included)",
+                path=path,
+            )
+        if depth > MAX_YAML_DEPTH:
+            raise BerensonError(f"YAML nested too deeply (limit {MAX_YAML_DEPTH})", path=path)
+        if isinstance(n, yaml.SequenceNode):
+            stack.extend((c, depth + 1) for c in n.value)
+        elif isinstance(n, yaml.MappingNode):
+            for k, v in n.value:
+                stack.extend(((k, depth + 1), (v, depth + 1)))
+    return yaml.safe_load(text)
+
+
+def _json_depth_ok(text: str) -> bool:
+    depth = best = 0
+    in_str = esc = False
+    for ch in text:
+        if in_str:
+            if esc:
+                esc = False
+            elif ch == "\\":
+                esc = True
+            elif ch == '"':
+                in_str = False
+        elif ch == '"':
+            in_str = True
+        elif ch in "[{":
+            depth += 1
+            best = max(best, depth)
+        elif ch in "]}":
+            depth -= 1
+    return best <= MAX_YAML_DEPTH
+
+
 def load_museum(path: str | os.PathLike[str]) -> Museum:
     """Load a museum from a YAML or JSON file (images resolved relative to the file).
 
@@ -307,14 +369,21 @@ def load_museum(path: str | os.PathLike[str]) -> Museum:
     BerensonError
         Naming the file and the field for anything malformed or physically impossible.
     """
+    from berenson.io import check_input_file
+
     p = Path(path)
     if not p.exists():
         raise BerensonError("no such museum file", path=p)
+    check_input_file(p, what="museum file", max_bytes=MAX_MUSEUM_FILE_BYTES)
     try:
         text = p.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise BerensonError(f"cannot read museum file ({exc})", path=p) from None
+    except UnicodeDecodeError:
+        raise BerensonError("not a text museum file (not UTF-8)", path=p) from None
+    except OSError as exc:
+        raise BerensonError(f"cannot read museum file ({exc.strerror})", path=p) from None
     if p.suffix.lower() == ".json":
+        if not _json_depth_ok(text):
+            raise BerensonError(f"JSON nested too deeply (limit {MAX_YAML_DEPTH})", path=p)
         try:
             data = json.loads(text)
         except json.JSONDecodeError as exc:
@@ -323,7 +392,7 @@ def load_museum(path: str | os.PathLike[str]) -> Museum:
         import yaml
 
         try:
-            data = yaml.safe_load(text)
+            data = _safe_yaml(text, p)
         except yaml.YAMLError as exc:
             mark = getattr(exc, "problem_mark", None)
             where = f" (line {mark.line + 1})" if mark is not None else ""
@@ -349,11 +418,15 @@ def museum_from_dict(
     size = ck.point(data["size_m"], "size_m")
     if np.any(size <= 0):
         raise ck.fail("size_m", "must be positive")
+    if np.any(size > MAX_SIDE_M):
+        raise ck.fail("size_m", f"sides must be at most {MAX_SIDE_M:g} m, got {size.tolist()}")
     wall_h = ck.number(data, "wall_height_m", "", WALL_HEIGHT_M, positive=True)
     if "outline" in data:
         outline = ck.polygon(data["outline"], "outline")
     else:
         outline = np.array([[0, 0], [size[0], 0], [size[0], size[1]], [0, size[1]]], dtype=float)
+    if np.any(np.ptp(outline, axis=0) > MAX_SIDE_M):
+        raise ck.fail("outline", f"spans more than {MAX_SIDE_M:g} m")
     lo, hi = outline.min(axis=0) - 1e-6, outline.max(axis=0) + 1e-6
 
     walls = []
@@ -878,3 +951,55 @@ def museum_to_dict(museum: Museum) -> dict[str, Any]:
             "theta_deg": math.degrees(museum.start.theta_rad),
         },
     }
+
+
+def museum_file_dict(museum: Museum) -> dict[str, Any]:
+    """The museum in the museum-file schema, so :func:`load_museum` reads it back (images by
+    their source: ``skimage:NAME`` or a file path)."""
+    paintings, standing = [], []
+    for a in museum.artworks:
+        p1, p2 = a.face[:2], a.face[2:]
+        width = float(np.hypot(*(p2 - p1)))
+        common = {"id": a.id, "name": a.name, "image": a.source, "width_m": round(width, 6),
+                  "height_m": round(a.top_m - a.bottom_m, 6), "light": round(a.light, 6)}  # fmt: skip
+        if a.footprint is None:
+            w0, w1 = museum.walls[a.wall, :2], museum.walls[a.wall, 2:]
+            e = (w1 - w0) / np.linalg.norm(w1 - w0)
+            centre = (p1 + p2) / 2
+            side = "left" if float(np.dot(p1 - p2, e)) > 0 else "right"
+            at = float(np.dot(centre - w0, e))
+            paintings.append({**common, "wall": int(a.wall), "side": side, "at_m": round(at, 6),
+                              "centre_height_m": round((a.top_m + a.bottom_m) / 2, 6)})  # fmt: skip
+        else:
+            t = (p2 - p1) / width
+            n = np.array([t[1], -t[0]])
+            standing.append({**common, "at": np.round(a.footprint.mean(axis=0), 6).tolist(),
+                             "facing_deg": round(math.degrees(math.atan2(n[1], n[0])), 6),
+                             "depth_m": round(float(np.hypot(*(a.footprint[1] - a.footprint[0]))), 6),
+                             "pedestal_height_m": round(a.bottom_m, 6)})  # fmt: skip
+    out: dict[str, Any] = {
+        "name": museum.name,
+        "size_m": list(museum.size_m),
+        "outline": museum.outline.tolist(),
+        "wall_height_m": museum.wall_height_m,
+        "walls": museum.walls.tolist(),
+        "rooms": [
+            {"name": r.name, "polygon": r.polygon.tolist(), "light": r.light} for r in museum.rooms
+        ],  # fmt: skip
+        "doorways": [
+            {"name": d.name, "at": [d.x_m, d.y_m], "width_m": d.width_m} for d in museum.doorways
+        ],  # fmt: skip
+        "artworks": paintings,
+        "standing_objects": standing,
+        "obstacles": [
+            {"name": o.name, "polygon": o.polygon.tolist(), "height_m": o.height_m}
+            for o in museum.obstacles
+        ],  # fmt: skip
+        "route": museum.route.tolist(),
+        "start": {
+            "x_m": museum.start.x_m,
+            "y_m": museum.start.y_m,
+            "theta_deg": math.degrees(museum.start.theta_rad),
+        },  # fmt: skip
+    }
+    return out
