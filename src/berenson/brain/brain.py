@@ -444,13 +444,13 @@ class Brain:
     @classmethod
     def load(cls, path: str | Path) -> Brain:
         """Read a brain written by :meth:`save`; one-line BerensonError on any problem."""
+        from berenson.io import read_bytes_checked
+
         p = Path(path)
         if not p.exists():
             raise BerensonError("no such brain file", path=p)
-        try:
-            raw = p.read_bytes()
-        except OSError as exc:
-            raise BerensonError(f"cannot read ({exc.strerror})", path=p) from None
+        raw = read_bytes_checked(p, what="brain file")
+        _check_archive(raw, p)
         try:
             with np.load(io.BytesIO(raw), allow_pickle=False) as z:
                 arrays = {k: z[k] for k in z.files}
@@ -470,7 +470,12 @@ class Brain:
             raise BerensonError("corrupt brain metadata", path=p) from None
         if not isinstance(meta, dict) or meta.get("format") != FORMAT:
             raise BerensonError("not a berenson brain file", path=p)
-        if meta.get("format_version") != FORMAT_VERSION:
+        version = meta.get("format_version")
+        if isinstance(version, bool) or not isinstance(version, int):
+            raise BerensonError(
+                f"brain format_version must be an integer, got {version!r}", path=p
+            )
+        if version != FORMAT_VERSION:
             raise BerensonError(
                 f"brain format version {meta.get('format_version')} is not supported "
                 f"(this berenson reads version {FORMAT_VERSION})",
@@ -484,6 +489,12 @@ class Brain:
             missing = [k for k in need if k not in arrays]
             if missing:
                 raise ValueError(f"missing arrays {missing}")
+            for key in need:
+                a = arrays[key]
+                if a.dtype.kind not in "fiu":
+                    raise ValueError(f"{key} is not numeric ({a.dtype})")
+                if a.dtype.kind == "f" and not np.all(np.isfinite(a)):
+                    raise ValueError(f"{key} holds NaN or infinite values")
             brain.saw.set_weights(arrays["saw_weights"])
             brain.saw.last_win_[:n] = arrays["saw_last_win"]
             brain.saw.step_ = int(arrays["saw_last_win"].max(initial=0))
@@ -502,3 +513,52 @@ class Brain:
         except (KeyError, TypeError, ValueError) as exc:
             raise BerensonError(f"inconsistent brain file ({exc})", path=p) from None
         return brain
+
+
+#: Limits on a brain file, checked on the archive's headers before any array is allocated.
+MAX_BRAIN_ARRAYS = 16
+MAX_BRAIN_ARRAY_BYTES = 256 * 1024 * 1024
+
+
+def _check_archive(raw: bytes, p: Path) -> None:
+    """Refuse what is not a small ``.npz`` of plain numeric arrays, from its headers only."""
+    if raw.startswith(b"\x93NUMPY"):
+        raise BerensonError("a single .npy array, not a brain file (.npz archive)", path=p)
+    if raw[:1] == b"\x80" and raw[1:2] in (b"\x02", b"\x03", b"\x04", b"\x05"):
+        raise BerensonError("a pickle, not a brain file; refusing to load it", path=p)
+    if not raw.startswith(b"PK"):
+        raise BerensonError("not a brain file (not an .npz archive)", path=p)
+    try:
+        with zipfile.ZipFile(io.BytesIO(raw)) as zf:
+            members = zf.infolist()
+            if len(members) > MAX_BRAIN_ARRAYS:
+                raise BerensonError(
+                    f"{len(members)} arrays, more than a brain file's {MAX_BRAIN_ARRAYS}", path=p
+                )
+            for m in members:
+                if m.file_size > MAX_BRAIN_ARRAY_BYTES:
+                    raise BerensonError(
+                        f"array {m.filename} of {m.file_size / 2**20:.0f} MB is larger than the "
+                        f"limit of {MAX_BRAIN_ARRAY_BYTES / 2**20:.0f} MB",
+                        path=p,
+                    )
+                with zf.open(m) as fh:
+                    version = np.lib.format.read_magic(fh)
+                    read_header = (
+                        np.lib.format.read_array_header_1_0
+                        if version == (1, 0)
+                        else np.lib.format.read_array_header_2_0
+                    )
+                    shape, _, dtype = read_header(fh)
+                if dtype.hasobject:
+                    raise BerensonError(
+                        "carries pickled objects; refusing to load it", path=p
+                    )
+                if int(np.prod(shape, dtype=np.float64)) * dtype.itemsize > MAX_BRAIN_ARRAY_BYTES:
+                    raise BerensonError(
+                        f"array {m.filename} of shape {shape} is larger than the limit", path=p
+                    )
+    except BerensonError:
+        raise
+    except (zipfile.BadZipFile, zlib.error, EOFError, OSError, ValueError) as exc:
+        raise BerensonError(f"truncated or not a brain file ({exc})", path=p) from None
