@@ -67,6 +67,16 @@ def test_missing_answers_and_question_order(tmp_path):
     assert res["questions"]["Q2"]["n"] == {"a": 4, "b": 2}
 
 
+def test_student_and_welch_give_the_textbook_numbers():
+    # By hand: a = 1 2 2 3 5 (mean 2.6, var 2.3), b = 3 4 4 5 5 5 (mean 4.333, var 0.667).
+    # Student: pooled var 1.3956, t = -2.423 on 9 df; Welch: t = -2.309 on 5.89 df.
+    a, b = np.array([1, 2, 2, 3, 5.0]), np.array([3, 4, 4, 5, 5, 5.0])
+    assert sv.two_group_p(a, b, "student") == pytest.approx(0.0382523394142955, rel=1e-9)
+    assert sv.two_group_p(b, a, "student") == pytest.approx(0.0382523394142955, rel=1e-9)
+    assert sv.two_group_p(a, b, "welch") == pytest.approx(0.062437925694049906, rel=1e-9)
+    assert sv.two_group_p(np.array([2, 2.0]), np.array([4, 4.0]), "welch") == 0.0
+
+
 def test_tests_agree_with_scipy(tmp_path):
     from scipy import stats
 

@@ -733,7 +733,7 @@ def _dask(
         _probe(scheduler)
         try:
             client = Client(scheduler, timeout=10, set_as_default=False)
-        except (OSError, TimeoutError) as exc:
+        except (OSError, TimeoutError, MemoryError, ValueError) as exc:
             raise BerensonError(
                 f"cannot reach the Dask scheduler ({exc})", path=scheduler
             ) from None
@@ -804,8 +804,13 @@ def _precompute_local(study: Study, todo: Sequence[RobotPlan], workers: int) -> 
         pass  # a worker died: the robot workers compute what is missing themselves
 
 
+PROBE_TIMEOUT_S = 3.0
+
+
 def _probe(address: str) -> None:
-    """Fail fast, with one line, when nothing listens at ``tcp://HOST:PORT``."""
+    """Fail fast, with one line, when nothing listens at ``tcp://HOST:PORT`` or what listens
+    is not a Dask scheduler (which greets first with a small length-prefixed message; an
+    HTTP server, say, says nothing, and its answer read as a length could exhaust memory)."""
     import socket
     from urllib.parse import urlsplit
 
@@ -813,9 +818,31 @@ def _probe(address: str) -> None:
     if u.scheme not in ("tcp", "tls") or not u.hostname or not u.port:
         raise BerensonError("a scheduler address looks like tcp://HOST:PORT", path=address)
     try:
-        socket.create_connection((u.hostname, u.port), timeout=3).close()
+        conn = socket.create_connection((u.hostname, u.port), timeout=PROBE_TIMEOUT_S)
     except OSError as exc:
         raise BerensonError(f"cannot reach the Dask scheduler ({exc})", path=address) from None
+    if u.scheme == "tls":  # the TLS handshake starts on our side: leave it to Dask
+        conn.close()
+        return
+    greeting = b""
+    try:
+        conn.settimeout(PROBE_TIMEOUT_S)
+        while len(greeting) < 16:
+            chunk = conn.recv(16 - len(greeting))
+            if not chunk:
+                break
+            greeting += chunk
+    except OSError:
+        pass
+    finally:
+        conn.close()
+    total = int.from_bytes(greeting[:8], "little") if len(greeting) == 16 else -1
+    frames = int.from_bytes(greeting[8:16], "little") if len(greeting) == 16 else -1
+    if not (0 < total < 1 << 20 and 0 < frames < 64):
+        said = "said nothing" if not greeting else f"answered {greeting[:12]!r}"
+        raise BerensonError(
+            f"not a Dask scheduler (it {said} within {PROBE_TIMEOUT_S:g} s)", path=address
+        )
 
 
 @contextlib.contextmanager

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import os
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -65,7 +66,7 @@ def parse_answer(text: str) -> int | None:
         v = float(t)
     except ValueError:
         raise ValueError(f"answer {text!r} is not 1-5 or Never..Always") from None
-    if v != int(v) or not 1 <= v <= 5:
+    if not math.isfinite(v) or v != int(v) or not 1 <= v <= 5:
         raise ValueError(f"answer {text!r} is not 1-5 or Never..Always")
     return int(v)
 
@@ -122,8 +123,8 @@ def _question_key(q: str) -> tuple[int, str]:
 
 def two_group_p(a: np.ndarray, b: np.ndarray, test: str = "student") -> float | None:
     """Two-tailed p-value of the difference between two groups' answers (None if a group has
-    fewer than two answers). Student: pooled variance, df = na + nb - 2; Welch: separate
-    variances, Welch-Satterthwaite df; when both groups are constant, 1 if equal else 0."""
+    fewer than two answers). Student (pooled variance) and Welch (separate variances) are
+    ``scipy.stats.ttest_ind``; when both groups are constant, 1 if equal else 0."""
     from scipy import stats
 
     na, nb = len(a), len(b)
@@ -133,18 +134,14 @@ def two_group_p(a: np.ndarray, b: np.ndarray, test: str = "student") -> float | 
         if np.ptp(np.concatenate([a, b])) == 0:
             return 1.0
         return float(stats.mannwhitneyu(a, b, alternative="two-sided").pvalue)
-    va, vb = float(np.var(a, ddof=1)), float(np.var(b, ddof=1))
-    diff = float(np.mean(a) - np.mean(b))
-    if test == "student":
-        sp2 = ((na - 1) * va + (nb - 1) * vb) / (na + nb - 2)
-        se2, df = sp2 * (1 / na + 1 / nb), na + nb - 2.0
-    else:
-        se2 = va / na + vb / nb
-        df = se2**2 / ((va / na) ** 2 / (na - 1) + (vb / nb) ** 2 / (nb - 1)) if se2 > 0 else 1.0
-    if se2 <= 0:
-        return 1.0 if diff == 0 else 0.0
-    t = diff / math.sqrt(se2)
-    return float(min(1.0, 2.0 * stats.t.sf(abs(t), df)))
+    if np.var(a) == 0 and np.var(b) == 0:  # no spread: scipy's t is undefined (NaN)
+        return 1.0 if float(np.mean(a)) == float(np.mean(b)) else 0.0
+    with warnings.catch_warnings():
+        # scipy flags small integer samples such as [1, 1] vs [1, 2] as "nearly identical";
+        # the moments of 1-5 answers are exact, so the warning does not apply.
+        warnings.filterwarnings("ignore", "Precision loss", RuntimeWarning)
+        res = stats.ttest_ind(a, b, equal_var=test == "student")
+    return float(min(1.0, res.pvalue))
 
 
 def analyse_survey(answers: Answers, params: SurveyParams = SurveyParams()) -> dict[str, Any]:  # noqa: B008
