@@ -126,3 +126,36 @@ def test_step_is_deterministic_and_checks_shapes() -> None:
 def test_params_are_validated(kw: dict, field: str) -> None:
     with pytest.raises(ValueError, match=field):
         nf.FieldParams(**kw)
+
+
+def _w_by_hand(offset: int, p: nf.FieldParams) -> float:
+    """w(z) of the kernel for an offset of ``offset`` neurons, computed term by term."""
+    n, res = p.n_neurons, 360.0 / p.n_neurons
+    dist = [min(k, n - k) * res for k in range(n)]
+    exc = [math.exp(-(d**2) / (2 * p.excitation_sigma_deg**2)) for d in dist]
+    inh = [math.exp(-(d**2) / (2 * p.inhibition_sigma_deg**2)) for d in dist]
+    k = offset % n
+    return (
+        p.excitation_gain * exc[k] / sum(exc)
+        - p.inhibition_gain * inh[k] / sum(inh)
+        - p.global_inhibition / n
+    )
+
+
+def test_hand_set_field_gets_its_analytic_lateral_input() -> None:
+    # Two active neurons (g = 0.5 and g = 1, the second saturated from u = 1.7), the rest
+    # below threshold: the lateral input at x is 0.5 w(x - 10) + 1.0 w(x - 350), wrapping.
+    p = nf.FieldParams(n_neurons=360, substeps=1)
+    s = nf.new_state(p)
+    u = np.full(p.n_neurons, -0.8)
+    u[10], u[350] = 0.5, 1.7
+    s.u = u.copy()
+    want = np.array([0.5 * _w_by_hand(x - 10, p) + _w_by_hand(x - 350, p) for x in range(360)])
+    np.testing.assert_allclose(nf.lateral(u, s, p), want, rtol=1e-9, atol=1e-12)
+    # One exponential-Euler step from there: u <- s + (u - s) e^(-dt/tau), s = I + h + lateral.
+    inputs = np.zeros(360)
+    inputs[100] = 0.3
+    nf.step(s, inputs, 0.04, p)
+    drive = inputs + p.resting_level + want
+    np.testing.assert_allclose(s.u, drive + (u - drive) * math.exp(-0.04 / 0.1), rtol=1e-9)
+    assert _w_by_hand(0, p) > 0 > _w_by_hand(90, p)  # near excitation, far inhibition

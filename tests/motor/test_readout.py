@@ -120,3 +120,22 @@ def test_sensor_linear_speed_is_linear_speed_of_the_sensor_field() -> None:
             ro.sensor_field(angles, act, n)
         )
     assert ro.sensor_linear_speed(angles, np.zeros(60), n) == ro.linear_speed(np.zeros(n))
+
+
+@pytest.mark.parametrize(("heading_deg", "peak_deg"), [(10.0, 40.0), (-170.0, 160.0), (0.0, -35.0)])
+def test_cosine_readout_known_answer_on_a_one_neuron_field(heading_deg, peak_deg) -> None:
+    # One active neuron at peak_deg: the normalised cosine readout is gain * sin(peak - heading).
+    a = np.zeros(360)
+    a[int(peak_deg) + 180] = 0.7
+    w = ro.rotation_speed(a, math.radians(heading_deg))
+    offset = math.radians(peak_deg - heading_deg)
+    assert w == pytest.approx(ro.ReadoutParams().rotation_gain * math.sin(offset), abs=1e-12)
+    assert abs(w) < ro.ReadoutParams().max_angular_rad_s  # below the clip: the gain shows
+
+
+def test_cosine_readout_known_answer_on_a_two_neuron_field() -> None:
+    # a = 1 at +30 deg, 3 at -90 deg, heading 0: (1 sin 30 + 3 sin(-90)) / 4 = -0.625 per unit.
+    a = np.zeros(360)
+    a[210], a[90] = 1.0, 3.0
+    params = ro.ReadoutParams(rotation_gain=1.2, max_angular_rad_s=5.0)
+    assert ro.rotation_speed(a, 0.0, params) == pytest.approx(1.2 * -0.625, abs=1e-12)
