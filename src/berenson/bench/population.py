@@ -131,5 +131,8 @@ def bench_population(quick: bool) -> dict[str, float | int | str]:
     out["dask_2_workers_s"] = round(times[2], 2)
     out["dask_speedup_1_to_2"] = round(times[1] / times[2], 2)
     out["machine_two_process_speedup"] = round(machine_two_process_speedup(4 if quick else 20), 2)
+    # Two processes cannot be much more than twice as fast as one: a ratio outside (0, 2.5]
+    # means the timing was disturbed (the machine was busy), so the figures are flagged.
+    out["timing_plausible"] = bool(0 < out["machine_two_process_speedup"] <= 2.5)
     out["dask_workers"] = "threads" if quick else "processes"
     return out

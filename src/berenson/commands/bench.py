@@ -18,6 +18,7 @@ def run(args: argparse.Namespace) -> int:
     import platform
 
     from rich.console import Console
+    from rich.markup import escape
     from rich.table import Table
 
     from berenson.bench import all_benchmarks
@@ -52,7 +53,8 @@ def run(args: argparse.Namespace) -> int:
     table.add_column("value", justify="right")
     for name in names:
         for key, val in results[name].items():  # type: ignore[union-attr]
-            table.add_row(name, key, f"{val:,.1f}" if isinstance(val, float) else str(val))
+            text = f"{val:,.1f}" if isinstance(val, float) else str(val)
+            table.add_row(name, key, escape(text))  # "berenson[artlib]" is not markup
     Console().print(table)
     if args.json:
         write_json(args.json, results)
