@@ -24,7 +24,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         metavar="DIR",
         help="image folder (default: the shared dev data for coil/paintings; needed for folder)",
     )
-    p.add_argument("--objects", type=int, default=13, help="objects (default 13)")
+    p.add_argument("--objects", type=int, default=None,
+                   help="objects (default 13; with --kind folder, 13 or all images if fewer)")  # fmt: skip
     p.add_argument("--learn-per-object", type=int, default=10, help="learning images (default 10)")
     p.add_argument("--test-per-object", type=int, default=100, help="test images (default 100)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")

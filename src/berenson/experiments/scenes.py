@@ -1336,7 +1336,7 @@ def build_scenes(
     *,
     kind: str,
     source: str | Path | None = None,
-    n_objects: int = 13,
+    n_objects: int | None = 13,
     learn_per_object: int = 10,
     test_per_object: int = 100,
     labels: Sequence[str] = LABELS,
@@ -1353,7 +1353,8 @@ def build_scenes(
     kind : ``coil``, ``paintings``, ``builtin`` or ``folder`` (see the module docstring).
     source : the image folder; default the shared dev data for ``coil``/``paintings``, unused
         for ``builtin``, required for ``folder``.
-    n_objects, learn_per_object, test_per_object : the seeds' protocol is 13, 10, 100.
+    n_objects, learn_per_object, test_per_object : the seeds' protocol is 13, 10, 100
+        (``n_objects=None``: 13, or every image of a smaller ``folder``).
     labels : values to learn; each object gets one, balanced, drawn from ``rng``.
     params : scene geometry and camera effects (:class:`SceneParams`).
     rng : seed or Generator; the same seed gives byte-identical files.
@@ -1367,7 +1368,7 @@ def build_scenes(
         raise BerensonError(
             f"unknown kind {kind!r} (choose from {', '.join(KINDS)})", path="--kind"
         )
-    _check_counts(n_objects, learn_per_object, test_per_object)
+    _check_counts(13 if n_objects is None else n_objects, learn_per_object, test_per_object)
     labs = _check_labels(labels)
     p = params or SceneParams()
     seed = int(rng) if isinstance(rng, int | np.integer) and not isinstance(rng, bool) else None
@@ -1391,6 +1392,8 @@ def build_scenes(
         arts = _builtin_artworks() if kind == "builtin" else _folder_artworks(src, "--source")  # type: ignore[arg-type]
         names = [a.name for a in arts]
         sources = {a.name: a.source for a in arts}
+    if n_objects is None:  # the seeds' 13, or every image of a smaller folder
+        n_objects = min(13, len(names)) if kind == "folder" else 13
     if n_objects > len(names):
         where = "scikit-image built-in images" if kind == "builtin" else f"objects in {src}"
         raise BerensonError(
