@@ -12,6 +12,7 @@ head (the servo positions are still recorded and drawn).
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Callable, Mapping
 
 from berenson.errors import BerensonError
@@ -126,7 +127,8 @@ def _reason(exc: BaseException) -> str:
 class HeadOutput:
     """Where the head's servo commands go: an SSC-32 if reachable, else the simulated head.
 
-    ``warn`` receives one line when the hardware is missing or lost; afterwards every move
+    ``warn`` (default: a logging warning) receives one line when the hardware is missing or
+    lost; afterwards every move
     is only recorded (``log``) so the visit goes on.
     """
 
@@ -139,7 +141,7 @@ class HeadOutput:
         max_us: int = 2100,
         opener: Callable[..., SSC32] = SSC32,
     ) -> None:
-        self.warn = warn or (lambda msg: None)
+        self.warn = warn or logging.getLogger(__name__).warning
         self.min_us, self.max_us = min_us, max_us
         self.device: SSC32 | None = None
         self.log: list[tuple[float, dict[int, int], int | None]] = []

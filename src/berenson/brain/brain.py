@@ -472,9 +472,7 @@ class Brain:
             raise BerensonError("not a berenson brain file", path=p)
         version = meta.get("format_version")
         if isinstance(version, bool) or not isinstance(version, int):
-            raise BerensonError(
-                f"brain format_version must be an integer, got {version!r}", path=p
-            )
+            raise BerensonError(f"brain format_version must be an integer, got {version!r}", path=p)
         if version != FORMAT_VERSION:
             raise BerensonError(
                 f"brain format version {meta.get('format_version')} is not supported "
@@ -551,9 +549,7 @@ def _check_archive(raw: bytes, p: Path) -> None:
                     )
                     shape, _, dtype = read_header(fh)
                 if dtype.hasobject:
-                    raise BerensonError(
-                        "carries pickled objects; refusing to load it", path=p
-                    )
+                    raise BerensonError("carries pickled objects; refusing to load it", path=p)
                 if int(np.prod(shape, dtype=np.float64)) * dtype.itemsize > MAX_BRAIN_ARRAY_BYTES:
                     raise BerensonError(
                         f"array {m.filename} of shape {shape} is larger than the limit", path=p

@@ -137,15 +137,10 @@ def _motor_params(without: list[str]):
 
 @contextlib.contextmanager
 def _progress(console, quiet: bool, total_s: float) -> Iterator[Callable[[float], None]]:
-    if quiet:
-        yield lambda t: None
-        return
-    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+    from berenson.progress import progress_bar
 
-    with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed:.0f}/{task.total:.0f} s"),
-                  TimeRemainingColumn(), console=console, transient=True) as prog:  # fmt: skip
-        task = prog.add_task("visiting", total=total_s)
-        yield lambda t: prog.update(task, completed=t)
+    with progress_bar(total_s, "visiting", enabled=not quiet, unit="s") as bar:
+        yield bar.update
 
 
 def _print_visit(result, files: dict) -> None:

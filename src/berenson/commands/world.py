@@ -42,11 +42,11 @@ def run(args: argparse.Namespace) -> int:
 
     import numpy as np
     from rich.console import Console
-    from rich.progress import Progress
 
     from berenson.body.robot import Pose, wrap_angle
     from berenson.errors import BerensonError
     from berenson.io import write_image, write_json
+    from berenson.progress import progress_bar
     from berenson.world.museum import default_museum, hang_folder, load_museum, museum_file_dict
     from berenson.world.render import draw_map, save_map
     from berenson.world.sim import SimRobot
@@ -73,8 +73,7 @@ def run(args: argparse.Namespace) -> int:
     wp = 0
     n_steps = int(round(args.walk_s * 10))
     files: list[dict[str, object]] = []
-    with Progress(console=console, transient=True) as prog:
-        task = prog.add_task("walking the route", total=n_steps)
+    with progress_bar(n_steps, "walking the route") as walk:
         for _ in range(n_steps):
             if len(route):
                 p = robot.pose
@@ -88,49 +87,49 @@ def run(args: argparse.Namespace) -> int:
                 v = 0.3 * max(0.0, math.cos(err)) * min(1.0, max(0.0, (front - 0.3) / 0.7))
                 robot.command(v, 1.5 * err)
             robot.step(0.1)
-            prog.advance(task)
+            walk.advance(1)
 
-        truth_now = robot.ground_truth()
-        img = draw_map(
-            museum,
-            pose=robot.pose,
-            visitors=robot.visitors.circles(),
-            trajectory=robot.trajectory,
-            highlight=[t.artwork_id for t in truth_now],
-        )
-        save_map(out / "map.png", img)
-        files.append(
-            {
-                "file": "map.png",
-                "kind": "map",
-                "robot_pose": _pose(robot.pose),
-                "collisions": robot.collisions,
-            }
-        )
-        plan = draw_map(museum, pose=museum.start)
-        save_map(out / "plan.png", plan)
-        files.append({"file": "plan.png", "kind": "map", "robot_pose": _pose(museum.start)})
+    truth_now = robot.ground_truth()
+    img = draw_map(
+        museum,
+        pose=robot.pose,
+        visitors=robot.visitors.circles(),
+        trajectory=robot.trajectory,
+        highlight=[t.artwork_id for t in truth_now],
+    )
+    save_map(out / "map.png", img)
+    files.append(
+        {
+            "file": "map.png",
+            "kind": "map",
+            "robot_pose": _pose(robot.pose),
+            "collisions": robot.collisions,
+        }
+    )
+    plan = draw_map(museum, pose=museum.start)
+    save_map(out / "plan.png", plan)
+    files.append({"file": "plan.png", "kind": "map", "robot_pose": _pose(museum.start)})
 
-        # Camera views: the start, then artworks spread over the museum, seen from in front.
-        poses: list[tuple[str, Pose]] = [("start", museum.start), ("walk_end", robot.pose)]
-        arts = museum.artworks
-        picks = (
-            np.unique(np.linspace(0, len(arts) - 1, min(args.views, len(arts))).round().astype(int))
-            if arts and args.views
-            else []
-        )
-        for k in picks:
-            a = arts[int(k)]
-            for dist in (2.5, 2.0, 3.0, 1.5):
-                pose = a.viewing_pose(dist)
-                try:
-                    museum.check_pose(pose)
-                except BerensonError:
-                    continue
-                poses.append((a.id, pose))
-                break
-        sheet = []
-        task = prog.add_task("camera views", total=len(poses))
+    # Camera views: the start, then artworks spread over the museum, seen from in front.
+    poses: list[tuple[str, Pose]] = [("start", museum.start), ("walk_end", robot.pose)]
+    arts = museum.artworks
+    picks = (
+        np.unique(np.linspace(0, len(arts) - 1, min(args.views, len(arts))).round().astype(int))
+        if arts and args.views
+        else []
+    )
+    for k in picks:
+        a = arts[int(k)]
+        for dist in (2.5, 2.0, 3.0, 1.5):
+            pose = a.viewing_pose(dist)
+            try:
+                museum.check_pose(pose)
+            except BerensonError:
+                continue
+            poses.append((a.id, pose))
+            break
+    sheet = []
+    with progress_bar(len(poses), "camera views") as bar:
         for name, pose in poses:
             view = (
                 SimRobot(museum, pose, rng=args.seed, params=robot.params)
@@ -150,18 +149,15 @@ def run(args: argparse.Namespace) -> int:
                     "visible": [t._asdict() for t in truth],
                 }
             )
-            prog.advance(task)
-        if sheet:
-            cols = 3
-            blank = np.zeros_like(sheet[0])
-            rows = [
-                np.hstack((sheet + [blank] * cols)[i : i + cols])
-                for i in range(0, len(sheet), cols)
-            ]
-            write_image(out / "views.png", np.vstack(rows))
-            files.append(
-                {"file": "views.png", "kind": "contact sheet", "views": [n for n, _ in poses]}
-            )
+            bar.advance(1)
+    if sheet:
+        cols = 3
+        blank = np.zeros_like(sheet[0])
+        rows = [
+            np.hstack((sheet + [blank] * cols)[i : i + cols]) for i in range(0, len(sheet), cols)
+        ]
+        write_image(out / "views.png", np.vstack(rows))
+        files.append({"file": "views.png", "kind": "contact sheet", "views": [n for n, _ in poses]})
     write_json(out / "museum.json", museum_file_dict(museum))  # demo --museum reads it
     files.append({"file": "museum.json", "kind": "museum file (berenson demo --museum)"})
     write_json(out / "index.json", {"museum": museum.name, "seed": args.seed, "files": files})

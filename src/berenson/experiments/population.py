@@ -861,22 +861,10 @@ def _one_cv2_thread() -> Iterator[None]:
 
 @contextlib.contextmanager
 def _progress(enabled: bool, total: int, done: int) -> Iterator[Callable[[], None]]:
-    if not enabled:
-        yield lambda: None
-        return
-    from rich.console import Console
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
+    from berenson.progress import progress_bar
 
-    with Progress(
-        "[progress.description]{task.description}",
-        BarColumn(),
-        MofNCompleteColumn(),
-        TimeRemainingColumn(),
-        console=Console(stderr=True),
-        transient=False,
-    ) as prog:
-        task = prog.add_task("robots", total=total, completed=done)
-        yield lambda: prog.advance(task)
+    with progress_bar(total, "robots", enabled=enabled, completed=done) as bar:
+        yield lambda: bar.advance(1)
 
 
 def run_population(

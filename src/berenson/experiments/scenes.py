@@ -22,11 +22,12 @@ Kinds
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import io
 import math
 import re
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import asdict, dataclass, field, fields
 from functools import cache
 from pathlib import Path
@@ -1482,39 +1483,13 @@ def build_scenes(
     )
 
 
-class _progress:
-    """A rich progress bar (or nothing) yielding an ``advance()`` callable."""
+@contextlib.contextmanager
+def _progress(show: bool, total: int, text: str) -> Iterator[Callable[[], None]]:
+    """A progress bar (or nothing) yielding an ``advance()`` callable."""
+    from berenson.progress import progress_bar
 
-    def __init__(self, show: bool, total: int, text: str) -> None:
-        self.show, self.total, self.text = show, total, text
-        self._bar = None
-
-    def __enter__(self) -> Callable[[], None]:
-        if not self.show:
-            return lambda: None
-        from rich.progress import (
-            BarColumn,
-            MofNCompleteColumn,
-            Progress,
-            TextColumn,
-            TimeRemainingColumn,
-        )
-
-        self._bar = Progress(
-            TextColumn("{task.description}"),
-            BarColumn(),
-            MofNCompleteColumn(),
-            TimeRemainingColumn(),
-            transient=True,
-        )
-        self._bar.__enter__()
-        task = self._bar.add_task(self.text, total=self.total)
-        bar = self._bar
-        return lambda: bar.advance(task)
-
-    def __exit__(self, *exc: object) -> None:
-        if self._bar is not None:
-            self._bar.__exit__(None, None, None)
+    with progress_bar(total, text, enabled=show) as bar:
+        yield lambda: bar.advance(1)
 
 
 def preview(
