@@ -37,6 +37,7 @@ _IMAGE_SUFFIXES = {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".pgm", ".p
 
 DEFAULT_MAX_FILE_MB = 512
 DEFAULT_MAX_IMAGE_PIXELS = 50_000_000
+DEFAULT_MAX_CSV_ROWS = 200_000
 # OpenCV's own decoder limit, for formats whose header is not checked here (TIFF).
 os.environ.setdefault("OPENCV_IO_MAX_IMAGE_PIXELS", str(DEFAULT_MAX_IMAGE_PIXELS))
 
@@ -63,6 +64,11 @@ def _env_limit(name: str, default: float) -> float:
 def max_file_bytes() -> int:
     """The largest input file read (``BERENSON_MAX_FILE_MB``, default 512 MB)."""
     return int(_env_limit("BERENSON_MAX_FILE_MB", DEFAULT_MAX_FILE_MB) * 1024 * 1024)
+
+
+def max_csv_rows() -> int:
+    """The most rows read from a CSV (``BERENSON_MAX_CSV_ROWS``, default 200 000)."""
+    return int(_env_limit("BERENSON_MAX_CSV_ROWS", DEFAULT_MAX_CSV_ROWS))
 
 
 def max_image_pixels() -> int:
@@ -375,47 +381,50 @@ def read_csv_rows(
         malformed, a missing or duplicate column, a row with more fields than the header or
         without a required one, and no rows at all (unless ``allow_no_rows``).
     """
-    p = Path(path)
-    if not p.exists():
-        raise BerensonError("no such file", path=p)
-    if p.is_dir():
-        raise BerensonError("is a folder, not a CSV file", path=p)
-    try:
-        text = p.read_text(encoding="utf-8-sig")
-    except UnicodeDecodeError:
-        raise BerensonError("not a text CSV file (bad encoding)", path=p) from None
-    except OSError as exc:
-        raise BerensonError(f"cannot read ({exc.strerror})", path=p) from None
+    p = check_input_file(path, what="CSV file")
     shape = expected or ",".join(required)
-    if not text.strip():
-        raise BerensonError(f"empty CSV file (expected a header {shape})", path=p)
-    try:
-        reader = csv.DictReader(text.splitlines())
-        header = [h.strip().lower() if lower else h.strip() for h in (reader.fieldnames or [])]
-    except csv.Error as exc:
-        raise BerensonError(f"malformed CSV ({exc})", path=p) from None
-    missing = [c for c in required if c not in header]
-    if missing:
-        raise BerensonError(
-            f"malformed CSV header: missing column(s) {', '.join(missing)} (expected {shape})",
-            path=p,
-        )
-    if len(set(header)) != len(header):
-        raise BerensonError("malformed CSV header: duplicate column names", path=p)
-    reader.fieldnames = header
+    limit = max_csv_rows()
     rows: list[tuple[int, dict[str, str]]] = []
     try:
-        for rec in reader:
-            i = reader.line_num  # the file's line (blank lines are not rows but are lines)
-            if None in rec:
-                raise BerensonError(f"line {i}: more fields than header columns", path=p)
-            if all(not (v or "").strip() for v in rec.values()):
-                continue
-            if any(rec[c] is None for c in required):
-                raise BerensonError(f"line {i}: fewer fields than header columns", path=p)
-            rows.append((i, {k: (v or "").strip() for k, v in rec.items()}))
+        with open(p, newline="", encoding="utf-8-sig") as fh:  # read row by row
+            reader = csv.DictReader(fh)
+            try:
+                names = reader.fieldnames
+            except csv.Error as exc:
+                raise BerensonError(f"malformed CSV ({exc})", path=p) from None
+            if not names or not any(h.strip() for h in names):
+                raise BerensonError(f"empty CSV file (expected a header {shape})", path=p)
+            header = [h.strip().lower() if lower else h.strip() for h in names]
+            missing = [c for c in required if c not in header]
+            if missing:
+                raise BerensonError(
+                    f"malformed CSV header: missing column(s) {', '.join(missing)} "
+                    f"(expected {shape})",
+                    path=p,
+                )
+            if len(set(header)) != len(header):
+                raise BerensonError("malformed CSV header: duplicate column names", path=p)
+            reader.fieldnames = header
+            for rec in reader:
+                i = reader.line_num  # the file's line (blank lines are not rows but are lines)
+                if None in rec:
+                    raise BerensonError(f"line {i}: more fields than header columns", path=p)
+                if all(not (v or "").strip() for v in rec.values()):
+                    continue
+                if any(rec[c] is None for c in required):
+                    raise BerensonError(f"line {i}: fewer fields than header columns", path=p)
+                if len(rows) >= limit:
+                    raise BerensonError(
+                        f"more than {limit:,} rows (raise the limit with BERENSON_MAX_CSV_ROWS)",
+                        path=p,
+                    )
+                rows.append((i, {k: (v or "").strip() for k, v in rec.items()}))
+    except UnicodeDecodeError:
+        raise BerensonError("not a text CSV file (bad encoding)", path=p) from None
     except csv.Error as exc:
         raise BerensonError(f"malformed CSV ({exc})", path=p) from None
+    except OSError as exc:
+        raise BerensonError(f"cannot read ({exc.strerror})", path=p) from None
     if not rows and not allow_no_rows:
         raise BerensonError("CSV has a header but no rows", path=p)
     return header, rows
@@ -437,14 +446,7 @@ def read_image(path: str | os.PathLike[str], *, gray: bool = True) -> np.ndarray
         raise BerensonError("empty file, not an image", path=p)
     size = image_header_size(raw)
     if size is not None:
-        w, h = size
-        limit = max_image_pixels()
-        if w * h > limit:
-            raise BerensonError(
-                f"image of {w}x{h} pixels is larger than the limit of {limit:,} pixels "
-                f"(raise it with BERENSON_MAX_IMAGE_PIXELS)",
-                path=p,
-            )
+        _check_pixels(size, p)
     buf = np.frombuffer(_without_icc_profile(raw), dtype=np.uint8)
     flag = cv2.IMREAD_GRAYSCALE if gray else cv2.IMREAD_COLOR
     img = cv2.imdecode(buf, flag)
@@ -454,6 +456,38 @@ def read_image(path: str | os.PathLike[str], *, gray: bool = True) -> np.ndarray
     if _looks_truncated(raw):
         raise BerensonError("truncated or corrupt image", path=p)
     return img
+
+
+def check_image_file(path: str | os.PathLike[str]) -> tuple[int, int] | None:
+    """Check an image file without decoding it: a regular file within the size limit, not
+    empty, and within the pixel limit; returns its (width, height) when the header tells.
+
+    This is the cheap first pass over a long list of images (each is decoded later, one at
+    a time); :func:`read_image` repeats these checks.
+    """
+    p = check_input_file(path, what="image")
+    try:
+        with open(p, "rb") as fh:
+            head = fh.read(65536)
+    except OSError as exc:
+        raise BerensonError(f"cannot read ({exc.strerror})", path=p) from None
+    if not head:
+        raise BerensonError("empty file, not an image", path=p)
+    size = image_header_size(head)
+    if size is not None:
+        _check_pixels(size, p)
+    return size
+
+
+def _check_pixels(size: tuple[int, int], p: Path) -> None:
+    w, h = size
+    limit = max_image_pixels()
+    if w * h > limit:
+        raise BerensonError(
+            f"image of {w}x{h} pixels is larger than the limit of {limit:,} pixels "
+            f"(raise it with BERENSON_MAX_IMAGE_PIXELS)",
+            path=p,
+        )
 
 
 def image_header_size(raw: bytes) -> tuple[int, int] | None:

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from berenson.errors import BerensonError
-from berenson.io import read_csv_rows, read_image
+from berenson.io import check_image_file, read_csv_rows, read_image
 
 REQUIRED = ("image", "label", "x", "y")
 
@@ -83,19 +83,35 @@ def _coord(text: str | None, name: str, line: int, p: Path) -> float | None:
     return v
 
 
+def check_row_image(row: Row, csv_path: str | Path) -> None:
+    """The cheap checks of a row's image (file, size, pixel count, centre inside when the
+    header gives the size), without decoding it: the first pass over a long CSV."""
+    try:
+        size = check_image_file(row.image)
+    except BerensonError as exc:
+        raise BerensonError(f"line {row.line}: {exc}", path=csv_path) from None
+    if size is not None and row.x is not None:
+        _check_centre(row, size, csv_path)
+
+
+def _check_centre(row: Row, size: tuple[int, int], csv_path: str | Path) -> None:
+    w, h = size
+    if not (row.x is not None and row.x < w and row.y is not None and row.y < h):
+        raise BerensonError(
+            f"line {row.line}: centre ({row.x:g}, {row.y:g}) is outside the {w}x{h} image "
+            f"{row.image.name}",
+            path=csv_path,
+        )
+
+
 def load_row_image(row: Row, csv_path: str | Path) -> np.ndarray:
     """Read a row's image (grayscale) and check its centre lies inside it."""
     try:
         img = read_image(row.image)
     except BerensonError as exc:
         raise BerensonError(f"line {row.line}: {exc}", path=csv_path) from None
-    h, w = img.shape[:2]
-    if row.x is not None and not (row.x < w and row.y is not None and row.y < h):
-        raise BerensonError(
-            f"line {row.line}: centre ({row.x:g}, {row.y:g}) is outside the {w}x{h} image "
-            f"{row.image.name}",
-            path=csv_path,
-        )
+    if row.x is not None:
+        _check_centre(row, (img.shape[1], img.shape[0]), csv_path)
     return img
 
 

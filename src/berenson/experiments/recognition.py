@@ -20,6 +20,7 @@ from berenson.brain.where import Model
 from berenson.experiments.annotations import (
     Row,
     check_labels,
+    check_row_image,
     infer_labels,
     load_row_image,
     read_annotations,
@@ -116,11 +117,13 @@ def learn_brain(
     order = np.arange(len(rows))
     if shuffle:
         as_generator(rng).shuffle(order)
-    # read everything first: a bad image stops the run before anything is learned or written
-    images = [load_row_image(rows[i], csv_path) for i in track(order, "reading", enabled=progress)]
-    for i, img in zip(track(order, "learning", enabled=progress), images, strict=True):
+    # Check every image's file and header first (a bad one stops the run before anything is
+    # learned), then decode them one at a time: memory does not grow with the CSV.
+    for r in track(rows, "checking", enabled=progress):
+        check_row_image(r, csv_path)
+    for i in track(order, "learning", enabled=progress):
         r = rows[i]
-        brain.learn(img, r.label, r.centre)
+        brain.learn(load_row_image(r, csv_path), r.label, r.centre)
     return brain
 
 
@@ -140,18 +143,22 @@ def evaluate(
     for r in rows:
         if r.centre is None:
             raise ValueError(f"{csv_path}: line {r.line}: test rows need x and y")
-    images = [load_row_image(r, csv_path) for r in track(rows, "reading", enabled=progress)]
+    for r in track(rows, "checking", enabled=progress):
+        check_row_image(r, csv_path)
+    images = (load_row_image(r, csv_path) for r in rows)  # one decoded image at a time
     fp = brain.params.frontend
     results: dict[str, list[ImageResult]] = {m: [] for m in models}
     examples: list[tuple[np.ndarray, Row, dict]] = []
     ex_idx = (
         set(np.linspace(0, len(rows) - 1, n_examples).astype(int).tolist()) if n_examples else set()
     )
-    t0 = time.perf_counter()
+    dt = 0.0  # answering time only (decoding the files is not the brain's speed)
     for k, (r, img) in enumerate(
         zip(track(rows, "testing", enabled=progress), images, strict=True)
     ):
+        t0 = time.perf_counter()
         answers = brain.answer_models(img, models=models)
+        dt += time.perf_counter() - t0
         h, w = img.shape[:2]
         sx, sy = fp.width_px / w, fp.height_px / h
         assert r.x is not None and r.y is not None
@@ -171,7 +178,6 @@ def evaluate(
             )  # fmt: skip
         if k in ex_idx:
             examples.append((img, r, answers))
-    dt = time.perf_counter() - t0
     rate = len(rows) / dt if dt > 0 else float("inf")
     return Evaluation(results, tolerance_px, rate, examples)
 
