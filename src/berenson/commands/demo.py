@@ -8,6 +8,7 @@ import math
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
+from berenson.commands._common import finite_float, seed_int
 from berenson.errors import BerensonError
 
 HELP = "teach Berenson, let it visit the simulated museum alone, and write an HTML report"
@@ -15,9 +16,9 @@ HELP = "teach Berenson, let it visit the simulated museum alone, and write an HT
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
-        "--minutes", type=float, default=3.0, help="simulated minutes of visit (default 3)"
+        "--minutes", type=finite_float(), default=3.0, help="simulated minutes of visit (default 3)"
     )
-    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--seed", type=seed_int, default=0, help="random seed (default 0)")
     p.add_argument(
         "--museum", metavar="FILE", default=None, help="museum file (default: the built-in museum)"
     )
@@ -32,7 +33,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="show on the face when the views are ambiguous (asymmetric brows; the seeds' future work)",
     )  # fmt: skip
     p.add_argument(
-        "--vision-hz", type=float, default=15.0, help="camera frames per second (default 15, seeds)"
+        "--vision-hz",
+        type=finite_float(),
+        default=15.0,
+        help="camera frames per second (default 15, seeds)",
     )
     p.add_argument(
         "--head-port", metavar="PORT", default=None, help="SSC-32 serial port for the real head"

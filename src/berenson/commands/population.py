@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+from berenson.commands._common import finite_float, seed_int
+
 HELP = "robot population study: lab/museum cumulative learning and preference diversity"
 
 
@@ -20,13 +22,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     d.add_argument(
         "--tests", metavar="CSV", help="test images with goals (image,gx,gy,tolerance,goal)"
     )
-    d.add_argument("--goal-seed", type=int, metavar="N",
+    d.add_argument("--goal-seed", type=seed_int, metavar="N",
                    help="choose the goals again with this seed (default: the shipped goals)")  # fmt: skip
     s = p.add_argument_group("protocol (defaults: the Paladyn seed)")
     s.add_argument("--robots", type=int, default=16, help="robots in P, split in P1/P2 pairs (16)")
-    s.add_argument("--seed", type=int, default=0, help="seed of the run (default 0)")
-    s.add_argument("--eps1-lab", type=float, default=0.3, help="T1 learning rate (0.3)")
-    s.add_argument("--eps1-museum", type=float, default=0.6, help="T2 learning rate (0.6)")
+    s.add_argument("--seed", type=seed_int, default=0, help="seed of the run (default 0)")
+    s.add_argument("--eps1-lab", type=finite_float(), default=0.3, help="T1 learning rate (0.3)")
+    s.add_argument("--eps1-museum", type=finite_float(), default=0.6, help="T2 learning rate (0.6)")
     s.add_argument("--t1-per-object", type=int, default=17, help="T1 images per lab object (17)")
     s.add_argument("--check-per-object", type=int, default=5,
                    help="lab images per object for the Table 1 checks (5)")  # fmt: skip

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from berenson.commands._common import add_brain_options
+from berenson.commands._common import add_brain_options, seed_int
 
 HELP = (
     "reproduce a table or figure of the papers (recognition: Paladyn sec. 5, RO-MAN Fig. 8-9, "
@@ -34,7 +34,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--out", metavar="DIR", default="out/reproduce", help="scenes, report and figures"
     )
-    p.add_argument("--seed", type=int, default=0, help="seed of the scenes and the learning order")
+    p.add_argument(
+        "--seed", type=seed_int, default=0, help="seed of the scenes and the learning order"
+    )
     p.add_argument(
         "--test-per-object", type=int, default=100, help="test images per object (seeds: 100)"
     )

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from berenson.commands._common import seed_int
 from berenson.errors import BerensonError
 
 HELP = "build recognition scenes (COIL objects, paintings on walls, built-in or your images)"
@@ -28,7 +29,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="objects (default 13; with --kind folder, 13 or all images if fewer)")  # fmt: skip
     p.add_argument("--learn-per-object", type=int, default=10, help="learning images (default 10)")
     p.add_argument("--test-per-object", type=int, default=100, help="test images (default 100)")
-    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--seed", type=seed_int, default=0, help="random seed (default 0)")
     p.add_argument(
         "--labels",
         default="positive,negative,neutral,surprise",
