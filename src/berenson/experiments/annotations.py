@@ -18,6 +18,8 @@ from berenson.errors import BerensonError
 from berenson.io import check_image_file, read_csv_rows, read_image
 
 REQUIRED = ("image", "label", "x", "y")
+#: The smallest annotated image: the front end needs room for its focus points and views.
+MIN_SIDE_PX = 16
 
 
 @dataclass(frozen=True)
@@ -90,8 +92,19 @@ def check_row_image(row: Row, csv_path: str | Path) -> None:
         size = check_image_file(row.image)
     except BerensonError as exc:
         raise BerensonError(f"line {row.line}: {exc}", path=csv_path) from None
-    if size is not None and row.x is not None:
-        _check_centre(row, size, csv_path)
+    if size is not None:
+        _check_size(row, size, csv_path)
+        if row.x is not None:
+            _check_centre(row, size, csv_path)
+
+
+def _check_size(row: Row, size: tuple[int, int], csv_path: str | Path) -> None:
+    if min(size) < MIN_SIDE_PX:
+        raise BerensonError(
+            f"line {row.line}: image {row.image.name} of {size[0]}x{size[1]} pixels is too "
+            f"small (at least {MIN_SIDE_PX}x{MIN_SIDE_PX})",
+            path=csv_path,
+        )
 
 
 def _check_centre(row: Row, size: tuple[int, int], csv_path: str | Path) -> None:
@@ -110,6 +123,7 @@ def load_row_image(row: Row, csv_path: str | Path) -> np.ndarray:
         img = read_image(row.image)
     except BerensonError as exc:
         raise BerensonError(f"line {row.line}: {exc}", path=csv_path) from None
+    _check_size(row, (img.shape[1], img.shape[0]), csv_path)
     if row.x is not None:
         _check_centre(row, (img.shape[1], img.shape[0]), csv_path)
     return img

@@ -148,7 +148,9 @@ class FrontEnd:
                 img = img[:, :, :3]
             img = cv2.cvtColor(img.astype(np.float32), cv2.COLOR_RGB2GRAY)
         if img.ndim != 2 or img.shape[0] < 2 or img.shape[1] < 2:
-            raise ValueError(f"expected a 2-D (or colour) image, got shape {np.shape(image)}")
+            raise ValueError(
+                f"expected a 2-D (or colour) image of at least 2x2 pixels, got shape {np.shape(image)}"
+            )
         img = img.astype(np.float32)
         if img.dtype != np.uint8 and np.issubdtype(np.asarray(image).dtype, np.floating):
             if img.max() <= 1.0 + 1e-6:
