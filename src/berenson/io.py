@@ -104,11 +104,15 @@ def check_input_file(
     limit = max_file_bytes() if max_bytes is None else max_bytes
     if st.st_size > limit:
         raise BerensonError(
-            f"{what} of {st.st_size / 2**20:.1f} MB is larger than the limit of "
-            f"{limit / 2**20:.0f} MB (raise it with BERENSON_MAX_FILE_MB)",
+            f"{what} of {_size(st.st_size)} is larger than the limit of {_size(limit)} "
+            f"(raise it with BERENSON_MAX_FILE_MB)",
             path=p,
         )
     return p
+
+
+def _size(n: int) -> str:
+    return f"{n / 2**20:.1f} MB" if n >= 2**20 else f"{n:,} bytes"
 
 
 def read_bytes_checked(path: str | os.PathLike[str], *, what: str = "file") -> bytes:
