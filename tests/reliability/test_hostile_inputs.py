@@ -8,7 +8,6 @@ import io
 import json
 import os
 import pickle
-import zlib
 from pathlib import Path
 
 import cv2
@@ -36,18 +35,6 @@ def _fifo(path: Path) -> Path:
 def _link(path: Path, target: str) -> Path:
     path.symlink_to(target)
     return path
-
-
-def png_header(width: int, height: int) -> bytes:
-    """A PNG whose header claims ``width`` x ``height`` (a few hundred bytes of data)."""
-
-    def chunk(kind: bytes, data: bytes) -> bytes:
-        body = kind + data
-        return len(data).to_bytes(4, "big") + body + zlib.crc32(body).to_bytes(4, "big")
-
-    ihdr = width.to_bytes(4, "big") + height.to_bytes(4, "big") + bytes([8, 0, 0, 0, 0])
-    idat = zlib.compress(b"\x00" * 4096)
-    return b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + chunk(b"IDAT", idat) + chunk(b"IEND", b"")
 
 
 # -- images (as rows of a learning CSV) ----------------------------------------------------
