@@ -15,7 +15,7 @@ $(STAMP): pyproject.toml
 setup: $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/berenson demo --out out/demo
+	$(BIN)/berenson demo --out out/demo --force
 
 test: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks
