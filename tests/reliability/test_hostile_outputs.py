@@ -177,3 +177,10 @@ def test_population_resumes_its_own_folder_without_force(tmp_path, capsys):
     rc, outtext, err = run(argv, capsys)
     assert rc == 0, err
     assert "2 resumed" in outtext
+
+
+def test_world_force_over_the_folder_its_museum_came_from(tmp_path, capsys):
+    w = tmp_path / "w"
+    assert run(["world", "--out", str(w), "--walk-s", "0", "--views", "0"], capsys)[0] == 0
+    argv = ["world", "--museum", str(w / "museum.json"), "--out", str(w), "--force"]
+    refused_without_changes(argv, capsys, tmp_path, "museum.json", "also an input")

@@ -155,6 +155,24 @@ def test_kill_9_during_demo_keeps_the_previous_report(tmp_path):
     assert _temp_files(out) == []
 
 
+def test_kill_9_during_population_resumes_cleanly(tmp_path, capsys):
+    out = tmp_path / "pop"
+    argv = ["population", "--robots", "8", "--no-checks", "--points", "5", "--quiet",
+            "--out", str(out)]  # fmt: skip
+    for delay in (2.0, 3.0):
+        proc = _spawn(argv, tmp_path)
+        time.sleep(delay)
+        proc.send_signal(signal.SIGKILL)
+        proc.wait()
+        for f in (out / "robots").glob("*.json") if (out / "robots").is_dir() else ():
+            json.loads(f.read_text())  # every finished robot's file is whole
+    rc, text, err = run(argv, capsys)
+    assert rc == 0, err
+    assert "recomputed" not in err  # nothing half-written was found
+    assert _temp_files(out) == []
+    assert len(list((out / "robots").glob("robot_*.json"))) == 8
+
+
 # -- pipes and python -m -----------------------------------------------------------------
 def test_closed_stdout_stops_printing_not_the_work(tmp_path):
     with subprocess.Popen([sys.executable, "-m", "berenson", "survey", "--out", str(tmp_path)],

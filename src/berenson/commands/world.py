@@ -58,6 +58,10 @@ def run(args: argparse.Namespace) -> int:
     from berenson.io import check_output_dir
 
     out = check_output_dir(args.out, "--out", force=args.force, command="world")
+    if args.museum and out.is_dir():  # --force over the folder the museum file came from
+        from berenson.io import check_output_file
+
+        check_output_file(out / "museum.json", "--out", inputs=[args.museum])
     # Build everything that can fail on user input before writing anything.
     if args.museum:
         museum = load_museum(args.museum)

@@ -897,6 +897,9 @@ def hang_folder(
     titles: dict[str, str] = {}
     csv_path = d / "paintings.csv"
     if csv_path.exists():
+        from berenson.io import check_input_file
+
+        check_input_file(csv_path, what="titles CSV", max_bytes=MAX_MUSEUM_FILE_BYTES)
         try:
             with csv_path.open(newline="", encoding="utf-8") as fh:
                 for row in csv.DictReader(fh):
