@@ -124,7 +124,12 @@ class RobotSpec:
                 fn = getattr(importlib.import_module(mod), attr)
             except (ImportError, AttributeError) as exc:
                 raise BerensonError(f"cannot load robot factory {self.factory!r} ({exc})") from None
-        return fn(labels=tuple(labels), rng=rng, **dict(self.options))
+        try:
+            return fn(labels=tuple(labels), rng=rng, **dict(self.options))
+        except TypeError as exc:  # not a factory taking labels= and rng=
+            raise BerensonError(
+                f"robot factory {self.factory!r} cannot be called with labels= and rng= ({exc})"
+            ) from None
 
     def describe(self) -> str:
         """A stable text naming the factory and its options (for the run's fingerprint)."""

@@ -142,8 +142,10 @@ class SceneParams:
 
     def __post_init__(self) -> None:
         for name in ("width_px", "height_px", "coil_frame_px"):
-            if int(getattr(self, name)) < 16:
-                raise ValueError(f"{name}: must be >= 16, got {getattr(self, name)}")
+            if not 16 <= int(getattr(self, name)) <= 4096:
+                raise ValueError(f"{name}: must be in 16..4096, got {getattr(self, name)}")
+        if not self.px_per_m <= 2000:  # the wall plane is drawn at this resolution
+            raise ValueError(f"px_per_m: must be <= 2000, got {self.px_per_m}")
         for name in ("learn_scale", "fov_deg", "px_per_m"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name}: must be > 0, got {getattr(self, name)}")
