@@ -133,6 +133,8 @@ def parse_transform(text: str, *, where: str = "") -> dict[str, float]:
             out[key] = float(val)
         except ValueError:
             raise BerensonError(f"bad number in view change {part!r}", path=where) from None
+        if not math.isfinite(out[key]):
+            raise BerensonError(f"view change {part!r} is not a finite number", path=where)
     if out.get("zoom", 1.0) <= 0:
         raise BerensonError("view change zoom must be > 0", path=where)
     if out.get("gamma", 1.0) <= 0:
