@@ -41,7 +41,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                         "images of its own T1 learning database, relearned (the seed's "
                         "'weights reinforced, outputs identical')")  # fmt: skip
     s.add_argument("--model", choices=("nm", "om"), default="nm", help="brain model (nm)")
-    s.add_argument("--neurons", type=int_in(1, 200_000), metavar="N",
+    s.add_argument("--neurons", type=int_in(None, 200_000), metavar="N",
                    help="SAW neurons per robot (default the seeds' 500; more keeps every lab view)")  # fmt: skip
     s.add_argument("--when-full", choices=("associate", "redundant", "adapt", "replace", "freeze"), default="associate",
                    help="what a robot's full SAW does with a new view (default associate: the nearest "
