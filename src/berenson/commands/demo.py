@@ -47,6 +47,17 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="visit N times with seeds SEED..SEED+N-1 (reports in DIR/seed_K, pooled in DIR/seeds.html)",
     )  # fmt: skip
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument(
+        "--live", action="store_true",
+        help="watch and steer the visit in a web page (needs the [live] extra; paced to real time)",
+    )  # fmt: skip
+    p.add_argument(
+        "--host", default="127.0.0.1", help="--live: address to listen on (default 127.0.0.1)"
+    )
+    p.add_argument(
+        "--port", type=int, default=8765, help="--live: port (default 8765; 0: any free one)"
+    )
+    p.add_argument("--no-video", action="store_true", help="no video of the visit in the report")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -78,14 +89,34 @@ def run(args: argparse.Namespace) -> int:
     if not 1 <= args.repeat <= 1000:
         raise BerensonError(f"must be in [1, 1000], got {args.repeat}", path="--repeat")
     seeds = [args.seed + k for k in range(args.repeat)]
+    if args.live and args.repeat > 1:
+        raise BerensonError("watches one visit; leave --repeat out", path="--live")
+    if not 0 <= args.port <= 65535:
+        raise BerensonError(f"must be in [0, 65535], got {args.port}", path="--port")
+    from berenson.live.session import VisitSession
+
     quiet = args.quiet or not console.is_terminal
     summaries = []
     with _progress(console, quiet, params.visit_s * len(seeds)) as update:
         for k, seed in enumerate(seeds):
             out = Path(args.out) if len(seeds) == 1 else Path(args.out) / f"seed_{seed}"
-            result = run_visit(params, museum=museum, rng=seed, head_port=args.head_port, warn=warn,
-                               progress=lambda t, k=k: update(k * params.visit_s + t))  # fmt: skip
-            files = write_report(result, out)
+            with VisitSession(
+                live=args.live, video=not args.no_video, host=args.host, port=args.port
+            ) as session:
+                result = run_visit(
+                    params,
+                    museum=museum,
+                    rng=seed,
+                    head_port=args.head_port,
+                    warn=warn,
+                    progress=lambda t, k=k: update(k * params.visit_s + t),
+                    observer=session.observer,
+                )
+                video = session.write_video(out)
+                if video is not None:
+                    result.summary["video"] = video.name
+                files = write_report(result, out)
+                session.finished(files["html"])  # fmt: skip
             summaries.append(result.summary)
             if len(seeds) == 1:
                 _print_visit(result, files)

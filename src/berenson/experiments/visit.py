@@ -218,6 +218,7 @@ def run_visit(
     progress: Callable[[float], None] | None = None,
     start: Pose | None = None,
     judgements: dict[str, str] | None = None,
+    observer: Any = None,
 ) -> VisitResult:
     """Teach, then visit; return the metrics and the records for the report.
 
@@ -225,6 +226,11 @@ def run_visit(
     port; when it is missing or lost, ``warn`` gets one line and the simulated head goes on.
     ``progress`` is called with the simulated time now and then. ``start`` overrides the
     museum's start pose; ``judgements`` (artwork id -> value) replaces the visitors' ones.
+    ``observer`` watches and steers the loop (the live dashboard, the video recorder; see
+    :mod:`berenson.live.observer`): ``on_start(museum, learned)``, ``on_vision(t, image,
+    answer, head, robot)`` returning the values to teach on that image now (the mediator's
+    buttons), ``joystick()`` -> JoystickCommand or None (the manual control of the field)
+    and ``on_motor(t, output, robot)`` after each motor tick (which may pause the loop).
     """
     from berenson.brain import Brain, BrainParams
     from berenson.world.museum import default_museum
@@ -244,6 +250,8 @@ def run_visit(
     n_views = teach(brain, museum, judgements, params, g_teach)
     learned = learned_values(brain, museum, g_learned)
     t_teach = time.perf_counter() - t_wall
+    if observer is not None:
+        observer.on_start(museum, learned)
 
     robot = SimRobot(museum, start, rng=g_robot)
     motor_p = params.motor_params()
@@ -314,12 +322,16 @@ def run_visit(
             if snap_times and t >= snap_times[0]:
                 snap_times.pop(0)
                 snapshots.append(_snapshot(t, img, ans, head, robot))
+            if observer is not None:
+                for label in observer.on_vision(t, img, ans, head, robot):
+                    brain.learn(img, label)
             next_v += dt_v
         if next_m <= t + eps:
             odo = robot.read_odometry()
             res = ctrl.step(
-                heading_rad=robot.read_compass(), x_m=odo.x_m, y_m=odo.y_m, scan=robot.read_ranges()
-            )
+                heading_rad=robot.read_compass(), x_m=odo.x_m, y_m=odo.y_m, scan=robot.read_ranges(),
+                joystick=None if observer is None else observer.joystick(),
+            )  # fmt: skip
             robot.command(res.linear_m_s, res.angular_rad_s)
             tl["t_s"].append(t)
             tl["expression"].append(EXPRESSIONS.index(head.expression))
@@ -333,6 +345,8 @@ def run_visit(
                 else res.activity
             )
             tl["habituating"].append(res.habituating)
+            if observer is not None:
+                observer.on_motor(t, res, robot)
             next_m += dt_m
         if next_s <= t + eps:
             facing = _facing_near(museum, robot.pose, params.near_m)

@@ -199,7 +199,7 @@ img{{max-width:100%}}</style></head><body>
 <h2>Trajectory</h2><p>Artworks coloured by the value the robot learned (red positive, blue
 negative, yellow neutral, pink surprise); the dot in front of each is the taught value.
 Green: start; black ring: end.</p><img src="map.png">
-<h2>Timeline</h2><img src="timeline.png">
+{_video_html(s.get("video"))}<h2>Timeline</h2><img src="timeline.png">
 <p>The head's four expressions (joy, sadness, neutral, surprise), drawn from their servo poses:</p>
 <img src="faces.png">
 <h2>Camera snapshots</h2><p>Focus points in the colour of their value; cross: the winner.</p>{shots}
@@ -207,6 +207,15 @@ Green: start; black ring: end.</p><img src="map.png">
 <table><tr><th>artwork</th><th>taught</th><th>learned</th><th>seconds</th></tr>{near}</table>
 <p>Raw numbers: <a href="summary.json">summary.json</a>.</p></body></html>
 """
+
+
+def _video_html(name: str | None) -> str:
+    if not name:
+        return ""
+    n = html.escape(name)
+    media = f"<img src='{n}'>" if n.endswith(".gif") else f"<video controls src='{n}'></video>"
+    return (f"<h2>Video</h2><p>Camera with focus points, heading field and map, one frame per "
+            f"simulated second: {media} (<a href='{n}'>{n}</a>)</p>")  # fmt: skip
 
 
 def write_seeds_report(agg: dict[str, Any], out_dir: str | Path) -> dict[str, Path]:
