@@ -25,6 +25,7 @@ COMMANDS = [
     "scenes",
     "world",
     "demo",
+    "kiosk",
     "population",
     "survey",
     "bench",

@@ -194,7 +194,7 @@ class ServerThread:
 
         self.host = host
         config = uvicorn.Config(
-            app, host=host, port=port, log_level="warning", lifespan="off", ws="websockets",
+            app, host=host, port=port, log_level="warning", lifespan="off", ws="websockets-sansio",
             ws_max_size=max_message_bytes,
         )  # fmt: skip
         self.server = uvicorn.Server(config)

@@ -1,0 +1,40 @@
+"""Fixtures of the live tests: a short visit with its dashboard, the browser, screenshots."""
+
+from __future__ import annotations
+
+import importlib.util
+from pathlib import Path
+
+import pytest
+
+from _live import SCREENSHOTS, RunningVisit, chromium_path
+
+
+@pytest.fixture
+def running_visit():
+    """Factory: ``with running_visit(visit_s=..., speed=...) as v:``."""
+    return RunningVisit
+
+
+@pytest.fixture(scope="session")
+def browser():
+    """Headless system Chromium driven by Playwright (no browser download)."""
+    exe = chromium_path()
+    if exe is None:
+        pytest.skip("no chromium on this machine (apt-get install chromium)")
+    if importlib.util.find_spec("playwright") is None:
+        pytest.skip("the playwright package is not installed")
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as pw:
+        b = pw.chromium.launch(executable_path=exe, args=["--no-sandbox", "--disable-gpu"])
+        try:
+            yield b
+        finally:
+            b.close()
+
+
+@pytest.fixture(scope="session")
+def screenshots() -> Path:
+    SCREENSHOTS.mkdir(parents=True, exist_ok=True)
+    return SCREENSHOTS
