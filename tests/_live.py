@@ -47,9 +47,12 @@ class RunningVisit:
 
     def _run(self) -> None:
         from berenson.experiments.visit import run_visit
+        from berenson.live.dashboard import VisitAborted
 
         try:
             self.result = run_visit(self.params, rng=self.rng, observer=self.session.observer)
+        except VisitAborted:
+            pass
         except BaseException as exc:  # noqa: BLE001 - reported by the test
             self.error = exc
 
@@ -71,7 +74,7 @@ class RunningVisit:
         return self
 
     def __exit__(self, *exc: object) -> None:
-        self.session.live.stop()
+        self.session.live.abort()
         self.thread.join(timeout=60)
         self.session.__exit__(*exc)
 

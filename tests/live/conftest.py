@@ -17,8 +17,8 @@ def running_visit():
 
 
 @pytest.fixture(scope="session")
-def browser():
-    """Headless system Chromium driven by Playwright (no browser download)."""
+def chromium():
+    """``launch(*args)``: a headless system Chromium driven by Playwright (no browser download)."""
     exe = chromium_path()
     if exe is None:
         pytest.skip("no chromium on this machine (apt-get install chromium)")
@@ -26,12 +26,21 @@ def browser():
         pytest.skip("the playwright package is not installed")
     from playwright.sync_api import sync_playwright
 
+    launched = []
     with sync_playwright() as pw:
-        b = pw.chromium.launch(executable_path=exe, args=["--no-sandbox", "--disable-gpu"])
+
+        def launch(*args: str):
+            b = pw.chromium.launch(
+                executable_path=exe, args=["--no-sandbox", "--disable-gpu", *args]
+            )
+            launched.append(b)
+            return b
+
         try:
-            yield b
+            yield launch
         finally:
-            b.close()
+            for b in launched:
+                b.close()
 
 
 @pytest.fixture(scope="session")

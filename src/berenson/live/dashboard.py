@@ -29,6 +29,10 @@ JOYSTICK_HOLD_S = 0.6
 TEACH_LABELS = ("positive", "negative")
 
 
+class VisitAborted(RuntimeError):
+    """Raised in the visit's thread by :meth:`LiveVisit.abort` to end the visit early."""
+
+
 def _b64(data: bytes) -> str:
     return base64.b64encode(data).decode("ascii")
 
@@ -64,6 +68,7 @@ class LiveVisit(VisitObserver):
         self.speed = speed
         self.paused = False
         self.stopped = False
+        self.aborted = False
         self._steps = 0
         self._teach: list[str] = []
         self._joystick: tuple[float, float] | None = None  # (heading_rad, expires at)
@@ -124,6 +129,8 @@ class LiveVisit(VisitObserver):
         self._headings.append(math.degrees(p.theta_rad))
         self._path.append((p.x_m, p.y_m))
         self._pace(t_s)
+        if self.aborted:
+            raise VisitAborted("the visit was stopped")
 
     def _pace(self, t_s: float) -> None:
         with self._cv:
@@ -221,6 +228,11 @@ class LiveVisit(VisitObserver):
                 raise MessageError(f"unknown message type {json.dumps(kind)}")
             self._cv.notify_all()
             return {"type": "ack", "for": kind, "paused": self.paused, "speed": self.speed}
+
+    def abort(self) -> None:
+        """End the visit at its next motor tick (it raises :class:`VisitAborted` there)."""
+        self.aborted = True
+        self.stop()
 
     def stop(self) -> None:
         """Let a paused or paced loop run to its end without waiting."""
