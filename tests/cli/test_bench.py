@@ -33,3 +33,18 @@ def test_unknown_benchmark_is_a_one_line_error(capsys):
     assert main(["bench", "--only", "no-such-bench"]) == 2
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and "no-such-bench" in err
+
+
+def test_quick_live_bench(tmp_path, capsys):
+    import importlib.util
+
+    import pytest
+
+    if not all(importlib.util.find_spec(m) for m in ("starlette", "uvicorn", "websockets")):
+        pytest.skip("the [live] extra is not installed")
+    out = tmp_path / "bench.json"
+    assert main(["bench", "--quick", "--only", "live", "--json", str(out)]) == 0
+    d = json.loads(out.read_text())["live"]
+    for key in ("dashboard_frames_per_s_1_page", "dashboard_frames_per_s_4_pages", "kiosk_round_trip_ms_median_1_page",
+                "kiosk_round_trip_ms_median_4_pages", "visit_realtime_factor_ratio"):  # fmt: skip
+        assert d[key] > 0, key

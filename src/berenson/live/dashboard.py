@@ -101,7 +101,8 @@ class LiveVisit(VisitObserver):
     def on_vision(self, t_s: float, image: Any, answer: Any, head: Any, robot: Any) -> list[str]:
         self.t_s = t_s
         now = self.clock()
-        if self.clients() > 0 and now - self._last_build >= 1.0 / self.max_fps:
+        # 0.9: frames due at exactly max_fps are not skipped for a jitter of the clock
+        if self.clients() > 0 and now - self._last_build >= 0.9 / self.max_fps:
             self._last_build = now
             self.publish(json.dumps(self.frame_message(t_s, image, answer, head, robot)))
             self.frames_built += 1
