@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib.util
+import os
 from pathlib import Path
 
 import pytest
@@ -20,10 +21,12 @@ def running_visit():
 def chromium():
     """``launch(*args)``: a headless system Chromium driven by Playwright (no browser download)."""
     exe = chromium_path()
+    # In CI (.ci/run installs Chromium) the browser tests must run, never skip.
+    missing = pytest.fail if os.environ.get("CI") == "true" else pytest.skip
     if exe is None:
-        pytest.skip("no chromium on this machine (apt-get install chromium)")
+        missing("no chromium on this machine (apt-get install chromium)")
     if importlib.util.find_spec("playwright") is None:
-        pytest.skip("the playwright package is not installed")
+        missing("the playwright package is not installed (pip install -e '.[test]')")
     from playwright.sync_api import sync_playwright
 
     launched = []
