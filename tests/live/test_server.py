@@ -94,10 +94,10 @@ def test_a_page_that_leaves_does_not_stop_the_visit(visit):
 
 def test_a_slow_page_never_slows_the_visit(running_visit):
     """A page that never reads: frames are dropped for it, the visit runs at full speed."""
-    with running_visit(visit_s=12.0, speed=0.0) as v, _connect(v.ws_url):
+    with running_visit(visit_s=6.0, speed=0.0) as v, _connect(v.ws_url):
         v.thread.join(timeout=120)
         assert not v.thread.is_alive() and v.error is None
-        assert v.result.summary["visit_s"] == 12.0
+        assert v.result.summary["visit_s"] == 6.0
 
 
 # ------------------------------------------------------------------------------ kiosk
@@ -159,3 +159,42 @@ def test_kiosk_learns_a_frame_and_refuses_bad_ones(kiosk_server):
         assert not list(kiosk.brain_dir.parent.glob("*.npz"))
         ws.send(json.dumps({"type": "load", "name": "mine.npz"}))
         assert receive_until(ws, "loaded")[0]["neurons"] == taught["neurons"]
+
+
+def test_broadcast_keeps_only_the_latest_for_a_slow_page():
+    """Latest message wins: a page stuck in a send does not hold the publisher up, and when
+    it can read again it gets the newest message, never a backlog."""
+    import asyncio
+    import threading
+
+    from berenson.live.server import Broadcast
+
+    class StuckPage:
+        def __init__(self) -> None:
+            self.got: list[str] = []
+            self.gate = asyncio.Event()
+
+        async def send_text(self, m: str) -> None:
+            await self.gate.wait()
+            self.got.append(m)
+
+    async def main() -> tuple[list[str], bool]:
+        bc = Broadcast()
+        bc.loop = asyncio.get_running_loop()
+        page = StuckPage()
+        task = asyncio.create_task(bc.feed(page))
+        await asyncio.sleep(0.01)
+        bc.publish("first")
+        await asyncio.sleep(0.05)  # the page is now stuck sending "first"
+        th = threading.Thread(target=lambda: [bc.publish(str(k)) for k in range(200)])
+        th.start()
+        await asyncio.to_thread(th.join, 10.0)
+        finished_while_stuck = not th.is_alive()
+        page.gate.set()
+        await asyncio.sleep(0.1)
+        task.cancel()
+        return page.got, finished_while_stuck
+
+    got, finished_while_stuck = asyncio.run(main())
+    assert finished_while_stuck
+    assert got == ["first", "199"]
