@@ -77,41 +77,47 @@ def _dashboard(visit_s: float, window_s: float) -> dict[str, float]:
     return out
 
 
-def _realtime(visit_s: float) -> dict[str, float]:
-    """Real-time factor (wall, visiting phase) of the same visit unpaced, alone and watched."""
+def _realtime(visit_s: float, pairs: int) -> dict[str, float]:
+    """Real-time factor (wall, visiting phase) of the same visit unpaced, alone and with one
+    page reading the dashboard, alternated ``pairs`` times (the machine is shared: medians)."""
     from websockets.sync.client import connect
 
     from berenson.experiments.visit import run_visit
     from berenson.live.session import VisitSession
 
-    plain = run_visit(_visit_params(visit_s), rng=0).summary["realtime_factor"]
-    with VisitSession(live=True, video=False, port=0, speed=0.0, say=lambda s: None) as s:
-        url = s.server.url.replace("http://", "ws://") + "ws"
-        stop = threading.Event()
-        got = [0]
+    alone, watched, got = [], [], [0]
+    for _ in range(pairs):
+        alone.append(run_visit(_visit_params(visit_s), rng=0).summary["realtime_factor"])
+        with VisitSession(live=True, video=False, port=0, speed=0.0, say=lambda s: None) as s:
+            url = s.server.url.replace("http://", "ws://") + "ws"
+            stop = threading.Event()
 
-        def page() -> None:
-            with connect(url, max_size=8 << 20) as ws:
-                while not stop.is_set():
-                    try:
-                        ws.recv(timeout=0.2)
-                        got[0] += 1
-                    except TimeoutError:
-                        continue
+            def page(url: str = url, stop: threading.Event = stop) -> None:
+                with connect(url, max_size=8 << 20) as ws:
+                    while not stop.is_set():
+                        try:
+                            ws.recv(timeout=0.2)
+                            got[0] += 1
+                        except TimeoutError:
+                            continue
 
-        th = threading.Thread(target=page)
-        th.start()
-        try:
-            watched = run_visit(_visit_params(visit_s), rng=0, observer=s.observer).summary[
-                "realtime_factor"
-            ]
-        finally:
-            stop.set()
-            th.join()
+            th = threading.Thread(target=page)
+            th.start()
+            try:
+                watched.append(
+                    run_visit(_visit_params(visit_s), rng=0, observer=s.observer).summary[
+                        "realtime_factor"
+                    ]
+                )
+            finally:
+                stop.set()
+                th.join()
+    ratios = [w / a for w, a in zip(watched, alone, strict=True)]
     return {
-        "visit_realtime_factor_alone": plain,
-        "visit_realtime_factor_dashboard": watched,
-        "visit_realtime_factor_ratio": watched / plain,
+        "visit_realtime_factor_alone": statistics.median(alone),
+        "visit_realtime_factor_dashboard": statistics.median(watched),
+        "visit_realtime_factor_ratio": statistics.median(ratios),
+        "visit_realtime_factor_pairs": pairs,
         "dashboard_messages_received": got[0],
     }
 
@@ -179,5 +185,5 @@ def bench_live(quick: bool) -> dict[str, float | int | str]:
     out.update(_dashboard(visit_s=600.0, window_s=1.5 if quick else 5.0))
     out.update(_kiosk(1, 5 if quick else 40))
     out.update(_kiosk(4, 3 if quick else 20))
-    out.update(_realtime(visit_s=4.0 if quick else 30.0))
+    out.update(_realtime(visit_s=4.0 if quick else 20.0, pairs=1 if quick else 3))
     return out

@@ -100,6 +100,7 @@ class LiveVisit(VisitObserver):
 
     def on_vision(self, t_s: float, image: Any, answer: Any, head: Any, robot: Any) -> list[str]:
         self.t_s = t_s
+        self._pace(t_s, hold=False)  # vision frames fall between motor ticks: pace them too
         now = self.clock()
         # 0.9: frames due at exactly max_fps are not skipped for a jitter of the clock
         if self.clients() > 0 and now - self._last_build >= 0.9 / self.max_fps:
@@ -129,13 +130,15 @@ class LiveVisit(VisitObserver):
         p = robot.pose
         self._headings.append(math.degrees(p.theta_rad))
         self._path.append((p.x_m, p.y_m))
-        self._pace(t_s)
+        self._pace(t_s, hold=True)
         if self.aborted:
             raise VisitAborted("the visit was stopped")
 
-    def _pace(self, t_s: float) -> None:
+    def _pace(self, t_s: float, *, hold: bool) -> None:
+        """Wait until wall time catches up with ``t_s`` at the speed asked; ``hold``: the
+        motor tick, where a pause holds the loop (one step = one motor tick)."""
         with self._cv:
-            if self.paused and not self.stopped:
+            if hold and self.paused and not self.stopped:
                 if self._steps > 0:
                     self._steps -= 1
                 else:

@@ -122,12 +122,16 @@ class ImitationMode(UseMode):
     def on_frame(self, kiosk: Kiosk, session: KioskSession, image: np.ndarray) -> dict[str, Any]:
         from berenson.body.head import VALUE_TO_EXPRESSION
 
-        now = time.monotonic()
+        now = kiosk.clock()
+        head = session.head
         if now >= session.extra.get("until", 0.0):
             value = str(self.rng.choice(LABELS))
             session.extra.update(until=now + self.show_s, value=value, seen=0)
-            session.head.set_expression(VALUE_TO_EXPRESSION.get(value, "neutral"))
-        session.head.update(None, session.extra.pop("dt_s", 0.1))
+            head.set_expression(VALUE_TO_EXPRESSION.get(value, "neutral"))
+        # The face shows the drawn value, not the feeling: hold the feeling at that value.
+        shown = np.array([lab == session.extra["value"] for lab in head.labels], float)
+        head.feeling = shown.copy()
+        head.update(shown, session.extra.pop("dt_s", 0.1))
         session.extra["seen"] += 1
         learned = 0
         if session.extra["seen"] % self.learn_every == 0:  # past the first frames of a new face
@@ -173,9 +177,17 @@ class Kiosk:
     brain : the Brain to teach and use (a fresh one when None).
     brain_dir : the only folder the page may save brains to and load them from.
     mode : the mode new pages start in.
+    clock : wall clock in seconds (the face integrates over it; tests pass a fake).
     """
 
-    def __init__(self, brain: Any = None, *, brain_dir: str | Path, mode: str = "teaching") -> None:
+    def __init__(
+        self,
+        brain: Any = None,
+        *,
+        brain_dir: str | Path,
+        mode: str = "teaching",
+        clock: Callable[[], float] = time.monotonic,
+    ) -> None:
         from berenson.brain import Brain, BrainParams
 
         self.brain = brain if brain is not None else Brain(BrainParams(model="nm"), labels=LABELS)
@@ -189,6 +201,7 @@ class Kiosk:
         if mode not in self.modes:
             raise BerensonError(f"unknown kiosk mode {mode!r}; known: {', '.join(self.modes)}")
         self.default_mode = mode
+        self.clock = clock
         self.lock = threading.Lock()
         self.taught: list[str] = []
         self.shared: KioskSession | None = None  # the server camera's session, when there is one
@@ -229,7 +242,7 @@ class Kiosk:
 
     def image(self, session: KioskSession, image: np.ndarray) -> dict[str, Any]:
         """One decoded grayscale frame through the session's mode."""
-        now = time.monotonic()
+        now = self.clock()
         session.extra["dt_s"] = 0.1 if session.t_last is None else min(1.0, now - session.t_last)
         session.t_last = now
         session.image = image
