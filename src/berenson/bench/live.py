@@ -122,6 +122,18 @@ def _realtime(visit_s: float, pairs: int) -> dict[str, float]:
     }
 
 
+_TAUGHT = ("camera", "astronaut", "coffee", "chelsea", "rocket", "coins", "moon", "page")
+
+
+def _gray(img):
+    import cv2
+    import numpy as np
+
+    img = np.asarray(img)
+    img = cv2.cvtColor(img, cv2.COLOR_RGB2GRAY) if img.ndim == 3 else img
+    return cv2.resize(img, (320, 240), interpolation=cv2.INTER_AREA)
+
+
 def _kiosk(n_pages: int, frames: int) -> dict[str, float]:
     import tempfile
 
@@ -133,11 +145,11 @@ def _kiosk(n_pages: int, frames: int) -> dict[str, float]:
     from berenson.live.panels import encode_jpeg
     from berenson.live.server import ServerThread, kiosk_app
 
-    img = np.asarray(data.camera())[::2, ::2][:240, :320]
-    jpeg = encode_jpeg(img)
+    jpeg = encode_jpeg(_gray(data.camera()))
     with tempfile.TemporaryDirectory() as tmp:
         kiosk = Kiosk(brain_dir=tmp)
-        kiosk.learn(img, "positive")
+        for k, name in enumerate(_TAUGHT):  # a kiosk after a few minutes of teaching
+            kiosk.learn(_gray(getattr(data, name)()), ("positive", "negative")[k % 2])
         rtts: list[list[float]] = [[] for _ in range(n_pages)]
         with ServerThread(kiosk_app(kiosk), port=0) as server:
             url = server.url.replace("http://", "ws://") + "ws"
@@ -170,6 +182,7 @@ def _kiosk(n_pages: int, frames: int) -> dict[str, float]:
         f"kiosk_round_trip_ms_median_{sfx}": 1000 * statistics.median(flat),
         f"kiosk_round_trip_ms_p90_{sfx}": 1000 * float(np.percentile(flat, 90)),
         f"kiosk_answers_per_s_{sfx}": len(flat) / wall,
+        "kiosk_brain_neurons": kiosk.brain.n_neurons,
     }
 
 
