@@ -17,9 +17,12 @@ def running_visit():
     return RunningVisit
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def chromium():
-    """``launch(*args)``: a headless system Chromium driven by Playwright (no browser download)."""
+    """``launch(*args)``: a headless system Chromium driven by Playwright (no browser download).
+
+    Module-scoped: Playwright's sync API keeps an event loop in this thread while it is open.
+    """
     exe = chromium_path()
     # In CI (.ci/run installs Chromium) the browser tests must run, never skip.
     missing = pytest.fail if os.environ.get("CI") == "true" else pytest.skip
