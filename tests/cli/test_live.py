@@ -196,3 +196,16 @@ def test_kiosk_server_camera_from_a_folder(tmp_path):
 def test_kiosk_missing_camera_is_an_error(tmp_path, capsys):
     assert main(["kiosk", "--camera", str(tmp_path / "none.mp4"), "--dir", str(tmp_path)]) == 2
     assert "none.mp4" in one_line_error(capsys)
+
+
+@needs_web
+def test_port_in_use_is_a_one_line_error(tmp_path, capsys):
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        s.listen()
+        port = s.getsockname()[1]
+        assert main(["kiosk", "--port", str(port), "--dir", str(tmp_path), "--seconds", "1"]) == 2
+        err = one_line_error(capsys)
+        assert f"127.0.0.1:{port}" in err and "in use" in err

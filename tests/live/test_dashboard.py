@@ -6,6 +6,8 @@ import json
 import threading
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from berenson.live.dashboard import JOYSTICK_HOLD_S, LiveVisit
 from berenson.live.messages import MessageError, parse
@@ -131,3 +133,26 @@ def test_no_frames_are_built_without_pages():
 def test_hello_before_the_visit_says_teaching():
     live, _, _ = make()
     assert json.loads(json.dumps(live.hello))["state"] == "teaching"
+
+
+_json = st.recursive(
+    st.none() | st.booleans() | st.floats(allow_nan=True) | st.integers() | st.text(max_size=8),
+    lambda c: st.lists(c, max_size=3) | st.dictionaries(st.text(max_size=6), c, max_size=3),
+    max_leaves=6,
+)
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    kind=st.sampled_from(["pause", "resume", "step", "speed", "joystick", "teach", "other"]),
+    fields=st.dictionaries(
+        st.sampled_from(["value", "heading_deg", "label", "x"]), _json, max_size=3
+    ),
+)
+def test_any_control_message_is_applied_or_refused_cleanly(kind, fields):
+    live, _, _ = make(clients=lambda: 0)
+    try:
+        reply = live.handle({"type": kind, **fields})
+    except MessageError:
+        return
+    assert reply["type"] == "ack" and live.speed in (0.0, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0)

@@ -214,6 +214,7 @@ class ServerThread:
         return f"http://{host}:{self.port}/"
 
     def start(self, timeout_s: float = 10.0) -> ServerThread:
+        self._check_free()
         self.thread.start()
         t0 = time.monotonic()
         while not self.server.started:
@@ -227,6 +228,23 @@ class ServerThread:
                 )
             time.sleep(0.02)
         return self
+
+    def _check_free(self) -> None:
+        """A one-line error now for a port in use or an address not of this machine."""
+        import socket
+
+        port = int(self.server.config.port)
+        if port == 0:
+            return
+        family = socket.AF_INET6 if ":" in self.host else socket.AF_INET
+        with socket.socket(family, socket.SOCK_STREAM) as s:
+            s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+            try:
+                s.bind((self.host, port))
+            except OSError as exc:
+                raise BerensonError(
+                    f"cannot listen on {self.host}:{port} ({exc.strerror})"
+                ) from None
 
     def stop(self) -> None:
         self.server.should_exit = True
