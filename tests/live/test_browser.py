@@ -27,7 +27,7 @@ def wait_for(cond, timeout_s: float = 30.0, what: str = "condition") -> None:
 
 def test_dashboard_shows_the_visit_and_its_controls_act(chromium, running_visit, screenshots):
     with running_visit(visit_s=600.0, speed=1.0) as v:
-        page = chromium().new_page(viewport={"width": 1280, "height": 760})
+        page = chromium().new_page(viewport={"width": 1280, "height": 860})
         errors: list[str] = []
         page.on("pageerror", lambda e: errors.append(str(e)))
         page.goto(v.url)
@@ -49,6 +49,8 @@ def test_dashboard_shows_the_visit_and_its_controls_act(chromium, running_visit,
             " if (d[i] < 100) n++; return n; })()"
         )
         assert ink > 100
+        # a few seconds of heading history for the screenshot
+        page.wait_for_function("Number(document.getElementById('t').textContent) >= 4", timeout=30_000)
         page.screenshot(path=str(screenshots / "dashboard.png"))
 
         page.click("#pause")
