@@ -50,7 +50,9 @@ def test_dashboard_shows_the_visit_and_its_controls_act(chromium, running_visit,
         )
         assert ink > 100
         # a few seconds of heading history for the screenshot
-        page.wait_for_function("Number(document.getElementById('t').textContent) >= 4", timeout=30_000)
+        page.wait_for_function(
+            "Number(document.getElementById('t').textContent) >= 4", timeout=30_000
+        )
         page.screenshot(path=str(screenshots / "dashboard.png"))
 
         page.click("#pause")

@@ -139,6 +139,7 @@ def test_kiosk_learns_a_frame_and_refuses_bad_ones(kiosk_server):
         assert taught["neurons"] > 0
         for bad, problem in [
             (b"\xff" * (600 * 1024), "too large"),
+            (b"\xff" * (4 << 20), "too large"),
             (b"not an image at all, really", "not a JPEG or PNG"),
             (b"x", "too small"),
             ('{"type": "mode", "mode": "dance"}', "teaching, use, imitation"),

@@ -180,7 +180,11 @@ def kiosk_app(kiosk: Any, broadcast: Broadcast | None = None) -> Starlette:
 
 
 class ServerThread:
-    """uvicorn serving ``app`` on ``host:port`` in a daemon thread; use as a context manager."""
+    """uvicorn serving ``app`` on ``host:port`` in a daemon thread; use as a context manager.
+
+    ``max_message_bytes`` is the websocket layer's limit: a larger message closes that page's
+    connection (code 1009); below it the apps' own limits answer with an error message.
+    """
 
     def __init__(
         self,
@@ -188,7 +192,7 @@ class ServerThread:
         *,
         host: str = DEFAULT_HOST,
         port: int = 8765,
-        max_message_bytes: int = 1 << 20,
+        max_message_bytes: int = 16 << 20,
     ) -> None:
         import uvicorn
 
