@@ -116,7 +116,7 @@ def run(args: argparse.Namespace) -> int:
                 if video is not None:
                     result.summary["video"] = video.name
                 files = write_report(result, out)
-                session.finished(files["html"])  # fmt: skip
+                session.finished(files["html"])
             summaries.append(result.summary)
             if len(seeds) == 1:
                 _print_visit(result, files)
