@@ -34,6 +34,7 @@ COMMANDS = [
     "scenes",
     "world",
     "demo",
+    "kiosk",
     "population",
     "survey",
     "bench",

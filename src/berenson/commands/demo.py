@@ -53,6 +53,17 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--force", action="store_true",
                    help="write into a non-empty --out folder (replacing only the demo's files)")  # fmt: skip
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument(
+        "--live", action="store_true",
+        help="watch and steer the visit in a web page (needs the [live] extra; paced to real time)",
+    )  # fmt: skip
+    p.add_argument(
+        "--host", default="127.0.0.1", help="--live: address to listen on (default 127.0.0.1)"
+    )
+    p.add_argument(
+        "--port", type=int, default=8765, help="--live: port (default 8765; 0: any free one)"
+    )
+    p.add_argument("--no-video", action="store_true", help="no video of the visit in the report")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -91,14 +102,34 @@ def run(args: argparse.Namespace) -> int:
         console.print(f"[yellow]berenson: warning: {msg}[/yellow]")
 
     seeds = [args.seed + k for k in range(args.repeat)]
+    if args.live and args.repeat > 1:
+        raise BerensonError("watches one visit; leave --repeat out", path="--live")
+    if not 0 <= args.port <= 65535:
+        raise BerensonError(f"must be in [0, 65535], got {args.port}", path="--port")
+    from berenson.live.session import VisitSession
+
     quiet = args.quiet or not console.is_terminal
     summaries = []
     with _progress(console, quiet, params.visit_s * len(seeds)) as update:
         for k, seed in enumerate(seeds):
             out = Path(args.out) if len(seeds) == 1 else Path(args.out) / f"seed_{seed}"
-            result = run_visit(params, museum=museum, rng=seed, head_port=args.head_port, warn=warn,
-                               progress=lambda t, k=k: update(k * params.visit_s + t))  # fmt: skip
-            files = write_report(result, out)
+            with VisitSession(
+                live=args.live, video=not args.no_video, host=args.host, port=args.port
+            ) as session:
+                result = run_visit(
+                    params,
+                    museum=museum,
+                    rng=seed,
+                    head_port=args.head_port,
+                    warn=warn,
+                    progress=lambda t, k=k: update(k * params.visit_s + t),
+                    observer=session.observer,
+                )
+                video = session.write_video(out)
+                if video is not None:
+                    result.summary["video"] = video.name
+                files = write_report(result, out)
+                session.finished(files["html"])
             summaries.append(result.summary)
             if len(seeds) == 1:
                 _print_visit(result, files)
