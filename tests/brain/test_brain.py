@@ -107,18 +107,22 @@ def test_rolled_image_translates_the_position():
     assert abs(got[0] - ref[0] + 35) <= NEURON_PX and abs(got[1] - ref[1] - 25) <= NEURON_PX
 
 
-def test_label_readout_on_two_objects():
-    b = _toy_brain(labels=("cameraman", "coins"))
+@pytest.mark.parametrize("saliency", ["off-centre", "on-centre"])
+def test_label_readout_on_two_objects(saliency):
+    params = BrainParams(frontend=FrontEndParams(saliency_filter=saliency))
+    b = _toy_brain(params, labels=("cameraman", "coins"))
     for obj in ("cameraman", "coins"):
         for dx, dy in IM.TEST_SHIFTS:
             ans = b.answer(IM.scene(obj, 160 + dx, 120 + dy))
             assert ans.label == obj
             assert ans.label_index == b.labels.index(obj)
             assert ans.feeling.sum() == pytest.approx(1.0)
-            assert int(np.argmax(ans.feeling)) == b.labels.index(obj)
+            # the label is the summed OEV; the share of views (feeling) may tie: off-centre
+            # points on coins are recognised as cameraman views half the time
+            assert ans.feeling[b.labels.index(obj)] >= ans.feeling.max() - 1e-12
 
 
-@pytest.mark.parametrize("model", ["nm", "om"])
+@pytest.mark.parametrize("model", ["nm", "npvi", "pvi", "pi", "om", "om-valence"])
 def test_answer_fields(model):
     b = _toy_brain(BrainParams(model=model))
     a = b.answer(IM.scene("coins", 200, 140))
@@ -136,10 +140,57 @@ def test_answer_fields(model):
 def test_answer_models_share_one_perception():
     b = _toy_brain()
     img = IM.scene("cameraman", 180, 100)
-    both = b.answer_models(img)
-    _same_answer(both["nm"], b.answer(img, model="nm"))
-    _same_answer(both["om"], b.answer(img, model="om"))
-    np.testing.assert_array_equal(both["nm"].votes, both["om"].votes)
+    models = ("nm", "npvi", "pvi", "pi", "om", "om-valence", "nm/where-winner")
+    every = b.answer_models(img, models=models)
+    for m in models:
+        model, _, readout = m.partition("/")
+        want = (
+            b.answer(img, model=model)
+            if not readout
+            else Brain.answer(_with(b, readout=readout), img, model=model)
+        )
+        _same_answer(every[m], want)
+    np.testing.assert_array_equal(every["nm"].votes, every["pi"].votes)
+    _same_answer(every["om"], every["pi"])  # om is the seeds' old model: an alias of pi
+
+
+def _with(b: Brain, **changes) -> Brain:
+    """The same learned brain with other params (readout only changes how it answers)."""
+    c = b.copy()
+    c.params = b.params.replace(**changes)
+    return c
+
+
+def test_label_is_the_what_channel_answer_for_every_model():
+    """The seeds count one set of recognised images for OM and NM: the label is the WTA over
+    the summed OEV of the recognised views, whatever the where readout."""
+    b = _toy_brain(labels=("cameraman", "coins"))
+    for obj in ("cameraman", "coins"):
+        for dx, dy in IM.TEST_SHIFTS:
+            img = IM.scene(obj, 160 + dx, 120 + dy)
+            every = b.answer_models(img, models=("nm", "npvi", "pvi", "pi"))
+            a = every["nm"]
+            ok = a.point_labels >= 0
+            oev = b.values.output_sparse(a.neurons, b.saw.recognise_two(a.views)[1])
+            want = b.labels[int(np.argmax(oev[ok].sum(axis=0)))]
+            assert {x.label for x in every.values()} == {want}
+
+
+def test_where_winner_readout_is_the_first_implementation():
+    """``readout="where-winner"`` with nm, and ``om-valence``, read the overall winner of
+    their field: its row is the label."""
+    b = _with(_toy_brain(), readout="where-winner")
+    img = IM.scene("coins", 170, 130)
+    for m in ("nm", "om-valence"):
+        a = b.answer(img, model=m)
+        e, x = divmod(int(np.argmax(a.competition)), a.competition.shape[1])
+        assert a.label_index == e and a.activity == pytest.approx(a.competition.max())
+
+
+def test_old_om_name_is_pi():
+    assert BrainParams(model="om").model == "pi"
+    with pytest.raises(ValueError, match="readout"):
+        BrainParams(readout="both")
 
 
 def test_untrained_brain_answers_nothing():

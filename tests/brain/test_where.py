@@ -6,13 +6,18 @@ import numpy as np
 import pytest
 
 from berenson.brain.where import (
+    STEPS,
     WhereParams,
+    canonical_model,
     centre_index,
     compete,
     decide,
     decide_joint,
+    fields,
     integrate,
     normalise,
+    position_in_row,
+    what_label,
 )
 from berenson.neural.population_code import bump
 
@@ -192,3 +197,101 @@ def test_params_validated(kw, field):
 
 def test_seed_defaults():
     assert WhereParams().m_x == 60
+
+
+# --- the seeds' readout: what label, each ablation step's peak in the label's row ----------
+
+POS, NEG, NEU = 0, 1, 2
+A_DEFAULT = WhereParams().normalisation_a  # 20
+
+
+def _cluster(x: float, n: int, value: tuple[float, float, float]) -> tuple:
+    """``n`` views voting near ``x`` with the value vector ``value`` (positive, negative,
+    neutral) and what activity 0.9."""
+    c = x + np.linspace(-0.3, 0.3, n)
+    return c, np.full(n, 0.9), np.tile(np.asarray(value, float), (n, 1))
+
+
+def _votes(*clusters) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    c, w, v = zip(*clusters, strict=True)
+    return np.concatenate(c), np.concatenate(w), np.concatenate(v)
+
+
+def _peaks(c, w, v, label=None) -> dict[str, int]:
+    f = fields(c, w, v, M, _params(A_DEFAULT))
+    e = what_label(v, np.ones(len(c), bool)) if label is None else label
+    return {m: position_in_row(f, m, e)[0] for m in STEPS}
+
+
+def test_fig6_pi_follows_the_bigger_unvalued_cluster_nm_the_labelled_object():
+    """Five generalised clutter views (recognised, barely valued) beside a positive object
+    with three: the label is positive (summed OEV), PI goes to the bigger cluster, every
+    value-modulated step to the object."""
+    c, w, v = _votes(_cluster(15, 5, (0.0, 0.0, 0.02)), _cluster(45, 3, (0.3, 0.0, 0.0)))
+    assert what_label(v, np.ones(len(c), bool)) == POS
+    peaks = _peaks(c, w, v)
+    assert peaks["pi"] == 15
+    assert peaks["pvi"] == peaks["npvi"] == peaks["nm"] == 45
+
+
+def test_fig6_negative_pentagon_beside_positive_triangle():
+    """The seeds' Fig. 6: a negative pentagon seen through five views beside a positive
+    triangle seen through three. Summed OEV says negative (the pentagon); in the positive
+    row NM finds the triangle while PI, blind to value, stays on the pentagon."""
+    c, w, v = _votes(_cluster(15, 5, (0.0, 0.3, 0.0)), _cluster(45, 3, (0.3, 0.0, 0.0)))
+    assert what_label(v, np.ones(len(c), bool)) == NEG
+    assert _peaks(c, w, v)["nm"] == 15
+    in_positive = _peaks(c, w, v, label=POS)
+    assert in_positive["pi"] == 15 and in_positive["nm"] == 45
+
+
+def test_normalisation_turns_many_weak_votes_into_a_small_share():
+    """A wall taught neutral (eight views, a trace of positive) against a positive object
+    (three views): PVI's positive row sums the wall's traces and goes there; NPVI weighs the
+    share of the votes at x that are positive and goes to the object."""
+    c, w, v = _votes(_cluster(15, 8, (0.1, 0.0, 0.3)), _cluster(45, 3, (0.25, 0.0, 0.0)))
+    peaks = _peaks(c, w, v, label=POS)
+    assert peaks["pvi"] == 15
+    assert peaks["npvi"] == peaks["nm"] == 45
+
+
+def test_a_view_with_two_values_dissociates():
+    """Five views taught both positive and negative (their OEV spreads) against three
+    positive views: the label is positive, PVI and NPVI go to the two-valued cluster,
+    competition cancels it (C = NPVI_pos - NPVI_neg = 0 there) and NM goes to the object."""
+    c, w, v = _votes(_cluster(15, 5, (0.3, 0.3, 0.0)), _cluster(45, 3, (0.3, 0.0, 0.0)))
+    assert what_label(v, np.ones(len(c), bool)) == POS
+    peaks = _peaks(c, w, v)
+    assert peaks["pi"] == peaks["pvi"] == peaks["npvi"] == 15
+    assert peaks["nm"] == 45
+    f = fields(c, w, v, M, _params(A_DEFAULT))
+    assert f.competition[POS, 15] == pytest.approx(0.0, abs=1e-12)
+
+
+def test_fields_match_the_equations():
+    rng = np.random.default_rng(3)
+    c = rng.uniform(0, M, 7)
+    w = rng.uniform(0.78, 1.0, 7)
+    v = rng.uniform(0, 0.4, (7, 3))
+    f = fields(c, w, v, M, _params(5.0))
+    g = bump(c, M, 2.0, circular=True)
+    np.testing.assert_allclose(f.pi, (w[:, None] * g).sum(axis=0))
+    np.testing.assert_allclose(f.pvi, v.T @ g)
+    np.testing.assert_allclose(f.npvi, (v.T @ g) / (g.sum(axis=0) + 5.0))
+    np.testing.assert_allclose(f.competition, compete(f.npvi))
+    # the where-winner readout of the first implementation reads the same fields
+    nm = decide(c, v, M, _params(5.0), "nm")
+    np.testing.assert_allclose(nm.competition, f.competition)
+    np.testing.assert_allclose(decide(c, v, M, _params(5.0), "om").competition, f.pvi)
+
+
+def test_no_recognised_view_gives_no_label_and_no_position():
+    f = fields(np.array([np.nan]), np.zeros(1), np.zeros((1, 3)), M, _params(1.0))
+    assert what_label(np.zeros((1, 3)), np.zeros(1, bool)) == -1
+    assert position_in_row(f, "nm", -1) is None and position_in_row(f, "pi", 0) is None
+
+
+def test_model_names():
+    assert canonical_model("om") == "pi" and canonical_model("nm") == "nm"
+    with pytest.raises(ValueError, match="model"):
+        canonical_model("xm")

@@ -146,13 +146,17 @@ def test_translated_image_translates_focus_points_and_keeps_views(dx, dy, source
     np.testing.assert_allclose(b.views[inside], a.views[inside], atol=2e-3)
 
 
-def test_scaled_image_keeps_focus_points_in_frame_pixels():
+@pytest.mark.parametrize("saliency", ["off-centre", "on-centre"])
+def test_scaled_image_keeps_focus_points_in_frame_pixels(saliency):
     small = IM.scene("coins", 160, 120)
     big = cv2.resize(small, (640, 480), interpolation=cv2.INTER_LINEAR)
-    a, b = extract_views(small), extract_views(big)
+    p = FrontEndParams(saliency_filter=saliency)
+    a, b = extract_views(small, params=p), extract_views(big, params=p)
     # the same frame after resampling: the strongest points agree within a couple of pixels
     d = np.hypot(*(a.points[:5, None, :] - b.points[None, :, :]).transpose(2, 0, 1)).min(axis=1)
-    assert np.all(d <= 3.0)
+    # off-centre maxima sit in the flat gaps between edges, where a broad maximum may move
+    # with the resampling: four of the five strongest agree
+    assert np.sum(d <= 3.0) >= (5 if saliency == "on-centre" else 4)
 
 
 def test_gray_view_source_option():
@@ -227,3 +231,28 @@ def test_focus_points_equal_the_plain_greedy(seed: int, n: int, blob_sd: float, 
     ref_pts, ref_vals = _reference_focus_points(sal, n, 12.0)
     np.testing.assert_array_equal(pts, ref_pts)
     np.testing.assert_array_equal(vals, ref_vals)
+
+
+def _ring_gradient(radius_px: float = 5.0) -> np.ndarray:
+    """A gradient image that is a thin bright ring around (60, 40) and zero elsewhere."""
+    yy, xx = np.mgrid[0:80, 0:120]
+    r = np.hypot(xx - 60, yy - 40)
+    return np.exp(-((r - radius_px) ** 2) / 2.0).astype(np.float32)
+
+
+def test_off_centre_saliency_peaks_inside_the_ring_of_edges():
+    """The seeds' off-centre filter (surround sigma2 minus centre sigma1 on the gradient):
+    strongest where the gradient is low and its surround high, i.e. at the centre of a
+    ring of edges; on-centre (the option) peaks on the ring itself and is zero at its centre."""
+    g = _ring_gradient()
+    off = FrontEnd(FrontEndParams(saliency_filter="off-centre")).saliency(g.copy())
+    on = FrontEnd(FrontEndParams(saliency_filter="on-centre")).saliency(g.copy())
+    assert np.unravel_index(int(np.argmax(off)), off.shape) == (40, 60)
+    assert on[40, 60] == 0.0
+    iy, ix = np.unravel_index(int(np.argmax(on)), on.shape)
+    assert abs(np.hypot(ix - 60, iy - 40) - 5.0) <= 1.0
+    # the two are the rectified halves of one DoG: off - on = surround - centre
+    s2 = cv2.GaussianBlur(g, (25, 25), 4.0, borderType=cv2.BORDER_REFLECT)
+    s1 = cv2.GaussianBlur(g, (13, 13), 2.0, borderType=cv2.BORDER_REFLECT)
+    np.testing.assert_allclose(off - on, s2 - s1, atol=1e-6)
+    assert FrontEndParams().saliency_filter == "off-centre"

@@ -19,7 +19,19 @@ from typing import Literal
 
 import numpy as np
 
-from berenson.brain.where import Model, WhereParams, centre_index, decide, decide_joint
+from berenson.brain.where import (
+    READOUTS,
+    Fields,
+    Model,
+    Readout,
+    WhereParams,
+    canonical_model,
+    centre_index,
+    fields,
+    fields_joint,
+    position_in_row,
+    what_label,
+)
 from berenson.errors import BerensonError
 from berenson.io import atomic_open
 from berenson.neural.lms import LMS, LMSParams
@@ -38,8 +50,19 @@ class BrainParams:
 
     Parameters
     ----------
-    model : {"nm", "om"}
-        New model (normalisation + competition) or old model (plain what x where).
+    model : {"nm", "npvi", "pvi", "pi", "om-valence"}
+        Where the position comes from (MODEL.md section 4): ``nm`` (the seeds' new model:
+        value modulation, normalisation and competition), the ablation steps ``npvi``
+        (without competition) and ``pvi`` (value modulation only), ``pi`` (the seeds' old
+        model OM: the position integration weighted by the views' what activity, no value;
+        ``om`` is accepted as its alias) and ``om-valence`` (the first implementation's OM:
+        ``PVI`` read by its overall winner, whatever ``readout`` says).
+    readout : {"what", "where-winner"}
+        ``what`` (the seeds): the label is the what channel's answer (WTA over the summed
+        OEV of the recognised views), the same for every model, and the position is the
+        peak of the model's field in the label's row. ``where-winner`` (the first
+        implementation): the overall (value, position) winner of the model's field gives
+        both (``pi`` carries no value and keeps the what label).
     eps1 : float
         Learning rate of the value and position LMS (0.3 for a first learning).
     neutral_factor : float
@@ -54,6 +77,7 @@ class BrainParams:
     """
 
     model: Model = "nm"
+    readout: Readout = "what"
     eps1: float = 0.3
     neutral_factor: float = 1e-4
     value_readout: Literal["oev", "wta"] = "oev"
@@ -63,8 +87,9 @@ class BrainParams:
     where: WhereParams = field(default_factory=WhereParams)
 
     def __post_init__(self) -> None:
-        if self.model not in ("nm", "om"):
-            raise ValueError(f"model must be 'nm' or 'om', got {self.model!r}")
+        object.__setattr__(self, "model", canonical_model(self.model))
+        if self.readout not in READOUTS:
+            raise ValueError(f"readout must be one of {', '.join(READOUTS)}, got {self.readout!r}")
         if not 0.0 < self.eps1 <= 1.0:
             raise ValueError(f"eps1 must be in (0, 1], got {self.eps1}")
         if not 0.0 <= self.neutral_factor <= 1.0:
@@ -109,9 +134,9 @@ class Answer:
     position : (x, y) or None
         Winning position.
     activity : float
-        Competition (NM) or vote (OM) activity at the winner.
+        Activity of the model's field at the position.
     competition, competition_y : (E, M) arrays
-        The competition fields on x and y (OM: the plain valence-modulated votes).
+        The model's fields on x and y (NM: competition; NPVI, PVI; PI: in the label's row).
     points : (k, 2) focus points; views : (k, N) their log-polar views
     point_labels : (k,) int, value index of each view after the WTA (-1: not recognised)
     point_values : (k, E) the value vector each view votes with
@@ -155,6 +180,7 @@ class _Perception:
     cx: np.ndarray  # voted centre index on x (NaN when not recognised)
     cy: np.ndarray
     ambiguous: np.ndarray  # (k,) bool
+    fields: tuple | None = None  # (values, x Fields, y Fields or None, label), built once
 
 
 class Brain:
@@ -321,7 +347,7 @@ class Brain:
         return np.maximum(per.oev, 0.0)
 
     def answer(
-        self, image: np.ndarray, *, n_points: int | None = None, model: Model | None = None
+        self, image: np.ndarray, *, n_points: int | None = None, model: str | None = None
     ) -> Answer:
         """Test mode (vigilance 0.78, 15 points): the winning value and position."""
         return self.answer_models(image, n_points=n_points, models=(model or self.params.model,))[
@@ -333,39 +359,87 @@ class Brain:
         image: np.ndarray,
         *,
         n_points: int | None = None,
-        models: Sequence[Model] = ("nm", "om"),
+        models: Sequence[str] = ("nm", "pi"),
     ) -> dict[str, Answer]:
-        """Answers of several models from one perception of ``image`` (same views, votes)."""
-        per = self._perceive(image, n_points)
-        return {m: self._decide(per, m) for m in models}
+        """Answers of several models from one perception of ``image`` (same views, votes,
+        fields: the fields are computed once and each model reads its own).
 
-    def _decide(self, per: _Perception, model: Model) -> Answer:
+        A model may name its readout too, ``"MODEL/READOUT"`` (``"nm/where-winner"``);
+        otherwise ``params.readout`` applies. The answers are keyed by the names given.
+        """
+        return self.decide_models(self._perceive(image, n_points), models)
+
+    def decide_models(self, per: _Perception, models: Sequence[str]) -> dict[str, Answer]:
+        """:meth:`answer_models` on a perception already made."""
+        out = {}
+        for spec in models:
+            model, _, readout = spec.partition("/")
+            out[spec] = self._decide(per, model, readout or None)
+        return out
+
+    def _fields(self, per: _Perception) -> tuple:
+        if per.fields is None:
+            w = self.params.where
+            values = self._vote_values(per)
+            ok = per.ei >= 0
+            act = np.where(ok, per.vf, 0.0)
+            if w.field == "joint":
+                fx = fields_joint(per.cx, per.cy, act, values, w.m_x, w.m_y, w)
+                fy = None
+            else:
+                fx = fields(per.cx, act, values, w.m_x, w)
+                fy = fields(per.cy, act, values, w.m_y, w)
+            per.fields = (values, fx, fy, what_label(per.oev, ok))
+        return per.fields
+
+    def _decide(self, per: _Perception, model: str, readout: str | None = None) -> Answer:
         w = self.params.where
-        values = self._vote_values(per)
-        label: str | None = None
-        pos: tuple[float, float] | None = None
-        if w.field == "joint":
-            rj = decide_joint(per.cx, per.cy, values, w.m_x, w.m_y, w, model)
-            e, activity = rj.label_index, rj.activity
-            comp_x = rj.competition.max(axis=1)  # marginal views of the 2-D field
-            comp_y = rj.competition.max(axis=2)
-            if e >= 0:
-                ix, iy = rj.position_index
-                pos = (float(self.code_x.to_px(ix)), float(self.code_y.to_px(iy)))
+        model = canonical_model(model)
+        readout = readout or self.params.readout
+        if readout not in READOUTS:
+            raise ValueError(f"readout must be one of {', '.join(READOUTS)}, got {readout!r}")
+        values, fx, fy, what = self._fields(per)
+        n_e = len(self.labels)
+        where_winner = model == "om-valence" or (readout == "where-winner" and model != "pi")
+        voted = bool(np.any(fx.pi > 0))
+        e, pos, activity = -1, None, 0.0
+        fieldx = fx.field(model)
+        if voted and where_winner and np.any(fx.pvi > 0):
+            if fy is None:
+                e, iy, ix = np.unravel_index(int(np.argmax(fieldx)), fieldx.shape)
+            else:
+                e, ix = divmod(int(fieldx.argmax()), fieldx.shape[1])
+                iy = int(np.argmax(fy.field(model)[e]))
+            e, idx = int(e), (int(ix), int(iy))
+        elif voted and not where_winner and what >= 0:
+            e = what
+            if fy is None:
+                idx = position_in_row(fx, model, e)
+            else:
+                px, py = position_in_row(fx, model, e), position_in_row(fy, model, e)
+                idx = None if px is None or py is None else (px[0], py[0])
         else:
-            rx = decide(per.cx, values, w.m_x, w, model)
-            e, activity, comp_x = rx.label_index, rx.activity, rx.competition
-            ry = decide(per.cy, values, w.m_y, w, model)
-            comp_y = ry.competition
-            if e >= 0:
-                iy = int(np.argmax(ry.competition[e]))
-                pos = (float(self.code_x.to_px(rx.position_index)), float(self.code_y.to_px(iy)))
-        if e >= 0:
-            label = self.labels[e]
-        if comp_x.size == 0:
-            comp_x = np.zeros((len(self.labels), w.m_x))
-        if comp_y.size == 0:
-            comp_y = np.zeros((len(self.labels), w.m_y))
+            idx = None
+        if e >= 0 and idx is not None:
+            ix, iy = idx
+            pos = (float(self.code_x.to_px(ix)), float(self.code_y.to_px(iy)))
+            row = 0 if model == "pi" else e
+            activity = float(fieldx[row, iy, ix] if fy is None else fieldx[row, ix])
+        label = self.labels[e] if e >= 0 else None
+
+        def shown(f: Fields, m: int, axis: int) -> np.ndarray:
+            out = f.field(model)
+            if fy is None:  # marginal views of the 2-D field
+                out = out.max(axis=axis)
+            if model == "pi":
+                full = np.zeros((n_e, m))
+                if e >= 0:
+                    full[e] = out[0]
+                out = full
+            return out if out.size else np.zeros((n_e, m))
+
+        comp_x = shown(fx, w.m_x, 1)
+        comp_y = shown(fy if fy is not None else fx, w.m_y, 2)
         k = len(per.views)
         ok = per.ei >= 0
         feeling = np.zeros(len(self.labels))
@@ -395,7 +469,7 @@ class Brain:
             ambiguity=float(per.ambiguous.sum() / ok.sum()) if ok.any() else 0.0,
         )
 
-    def answer_views(self, views: Views, *, model: Model | None = None) -> Answer:
+    def answer_views(self, views: Views, *, model: str | None = None) -> Answer:
         """:meth:`answer` on views already extracted (views depend on the image only, so a
         population of brains can share one extraction)."""
         return self._decide(self._perceive_views(views), model or self.params.model)

@@ -11,7 +11,16 @@ index), which is the seeds' ``PI`` re-indexed so that index means "pixel column"
 - valence modulation ``PVI_e(x) = sum_t V_t(e) G(x - c_t)``
 - normalisation ``NPVI_e(x) = PVI_e(x) / (sum_t G(x - c_t) + A)``
 - competition ``C_e(x) = NPVI_e(x) - max_{a != e} NPVI_a(x)``
-- winner: the ``(e, x)`` of highest competition activity (NM), or of highest ``PVI`` (OM).
+The readouts (MODEL.md section 4, corrected 2026-12-14):
+
+- the label is the what channel's answer (WTA over the summed OEV of the recognised views),
+  one label for every model; each model's position is the peak of its field in the label's
+  row (:func:`fields` then :func:`position_in_row`), the steps of the ablation being
+  ``pi`` (the seeds' old model, OM: ``PI`` weighted by the views' what activity ``VF``),
+  ``pvi`` (+ value modulation), ``npvi`` (+ normalisation) and ``nm`` (+ competition);
+- the ``where-winner`` readout (an option, the first implementation's): the ``(e, x)`` of
+  highest competition activity (NM) or of highest ``PVI`` (``om-valence``) gives both the
+  label and the position (:func:`decide`).
 """
 
 from __future__ import annotations
@@ -23,7 +32,22 @@ import numpy as np
 
 from berenson.neural.population_code import bump
 
-Model = Literal["nm", "om"]
+Model = Literal["pi", "pvi", "npvi", "nm", "om-valence"]
+#: The steps of the ablation, in order (each adds one stage of MODEL.md section 4).
+STEPS: tuple[str, ...] = ("pi", "pvi", "npvi", "nm")
+#: Every model name a user may give (``om`` is the seeds' old model: an alias of ``pi``).
+MODELS: tuple[str, ...] = (*STEPS, "om-valence", "om")
+Readout = Literal["what", "where-winner"]
+READOUTS: tuple[str, ...] = ("what", "where-winner")
+
+
+def canonical_model(model: str) -> str:
+    """The model's canonical name (``om`` -> ``pi``); ValueError when unknown."""
+    if model == "om":
+        return "pi"
+    if model not in MODELS:
+        raise ValueError(f"model must be one of {', '.join(MODELS)}, got {model!r}")
+    return model
 
 
 @dataclass(frozen=True)
@@ -140,9 +164,11 @@ def decide(
     values: np.ndarray,
     m: int,
     params: WhereParams,
-    model: Model = "nm",
+    model: str = "nm",
 ) -> WhereResult:
-    """Run one axis of the where channel and pick the winner (see module doc)."""
+    """One axis of the where channel read by its overall winner (the ``where-winner``
+    readout): ``model`` ``"nm"`` reads the competition field, ``"om"`` (``om-valence``)
+    the valence-modulated ``PVI``."""
     n_values = np.asarray(values).shape[1] if np.ndim(values) == 2 else 0
     pvi, support = integrate(centres, values, m, params.sigma, circular=params.circular)
     if n_values == 0:
@@ -173,7 +199,7 @@ def decide_joint(
     m_x: int,
     m_y: int,
     params: WhereParams,
-    model: Model = "nm",
+    model: str = "nm",
 ) -> JointResult:
     """The where channel over (value, y, x) at once (``WhereParams.field = "joint"``)."""
     cx = np.asarray(cx, dtype=float)
@@ -193,3 +219,91 @@ def decide_joint(
         return JointResult(pvi, field, -1, (-1, -1), 0.0)
     e, iy, ix = np.unravel_index(int(np.argmax(field)), field.shape)
     return JointResult(pvi, field, int(e), (int(ix), int(iy)), float(field[e, iy, ix]))
+
+
+@dataclass
+class Fields:
+    """Every field of the chain over one axis (``(M,)``/``(E, M)``) or over (y, x) jointly
+    (``(My, Mx)``/``(E, My, Mx)``), computed once from the votes."""
+
+    pi: np.ndarray  # position integration weighted by what activity (no value)
+    pvi: np.ndarray  # + valence modulation
+    npvi: np.ndarray  # + normalisation
+    competition: np.ndarray  # + competition
+
+    def field(self, model: str) -> np.ndarray:
+        """The field a step of the ablation reads its position from (``pi`` has one row)."""
+        model = canonical_model(model)
+        if model == "pi":
+            return self.pi[None]
+        return {"pvi": self.pvi, "om-valence": self.pvi, "npvi": self.npvi,
+                "nm": self.competition}[model]  # fmt: skip
+
+
+def fields(
+    centres: np.ndarray,
+    weights: np.ndarray,
+    values: np.ndarray,
+    m: int,
+    params: WhereParams,
+) -> Fields:
+    """All four fields of one axis from the votes: centres ``(k,)`` (NaN: no vote), the
+    views' what activity ``weights`` ``(k,)`` (``VF``, for ``PI``) and values ``(k, E)``."""
+    c = np.asarray(centres, dtype=float)
+    wt = np.asarray(weights, dtype=float).reshape(-1)
+    v = np.asarray(values, dtype=float).reshape(len(c), -1)
+    ok = ~np.isnan(c)
+    g = bump(c[ok], m, params.sigma, circular=params.circular)  # (k, M)
+    pi = wt[ok] @ g
+    pvi = v[ok].T @ g
+    npvi = normalise(pvi, g.sum(axis=0), params.normalisation_a)
+    comp = compete(npvi) if len(npvi) else npvi
+    return Fields(pi, pvi, npvi, comp)
+
+
+def fields_joint(
+    cx: np.ndarray,
+    cy: np.ndarray,
+    weights: np.ndarray,
+    values: np.ndarray,
+    m_x: int,
+    m_y: int,
+    params: WhereParams,
+) -> Fields:
+    """:func:`fields` over (y, x) at once (``WhereParams.field = "joint"``)."""
+    cx = np.asarray(cx, dtype=float)
+    cy = np.asarray(cy, dtype=float)
+    wt = np.asarray(weights, dtype=float).reshape(-1)
+    v = np.asarray(values, dtype=float).reshape(len(cx), -1)
+    ok = ~(np.isnan(cx) | np.isnan(cy))
+    gx = bump(cx[ok], m_x, params.sigma, circular=params.circular)
+    gy = bump(cy[ok], m_y, params.sigma, circular=params.circular)
+    pi = np.einsum("k,ky,kx->yx", wt[ok], gy, gx)
+    pvi = np.einsum("ke,ky,kx->eyx", v[ok], gy, gx)
+    npvi = normalise(pvi, np.einsum("ky,kx->yx", gy, gx)[None], params.normalisation_a)
+    comp = compete(npvi.reshape(len(npvi), -1)).reshape(npvi.shape) if len(npvi) else npvi
+    return Fields(pi, pvi, npvi, comp)
+
+
+def what_label(oev: np.ndarray, recognised: np.ndarray) -> int:
+    """The what channel's answer: WTA over the summed ``OEV`` of the recognised views
+    (-1 when none is recognised)."""
+    ok = np.asarray(recognised, dtype=bool)
+    if not ok.any():
+        return -1
+    return int(np.argmax(np.asarray(oev, dtype=float)[ok].sum(axis=0)))
+
+
+def position_in_row(f: Fields, model: str, label: int) -> tuple[int, ...] | None:
+    """Index of the peak of ``model``'s field in the row of ``label`` (``pi``: its only
+    row); None when there is no label or no vote. One-axis fields give ``(x,)``, joint
+    fields ``(ix, iy)``."""
+    if label < 0 or not np.any(f.pi > 0):
+        return None
+    field = f.field(model)
+    row = field[0] if canonical_model(model) == "pi" else field[label]
+    i = int(np.argmax(row))
+    if row.ndim == 1:
+        return (i,)
+    iy, ix = divmod(i, row.shape[1])
+    return (ix, iy)

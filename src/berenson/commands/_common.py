@@ -10,8 +10,16 @@ from berenson.errors import BerensonError
 
 def add_model_options(p: argparse.ArgumentParser, *, default_model: str | None = "nm") -> None:
     """``--model``, ``--seed``, ``--json``, ``--quiet``."""
-    p.add_argument("--model", choices=("nm", "om"), default=default_model,
-                   help="nm: normalisation + competition (default); om: the old model")  # fmt: skip
+    from berenson.brain.where import MODELS, READOUTS
+
+    p.add_argument("--model", choices=MODELS, default=default_model,
+                   help="where the position comes from: nm (value modulation, normalisation, "
+                        "competition; default), npvi (no competition), pvi (value modulation "
+                        "only), pi = om (the seeds' old model: position integration, no value), "
+                        "om-valence (the first implementation's OM: PVI's overall winner)")  # fmt: skip
+    p.add_argument("--readout", choices=READOUTS, default=None,
+                   help="what (the seeds, default): label from the what channel, position in "
+                        "its row; where-winner: the field's overall (value, position) winner")  # fmt: skip
     p.add_argument("--seed", type=int, default=0, help="seed of the learning order (default 0)")
     p.add_argument("--json", metavar="PATH", help="write the results as JSON")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -36,6 +44,9 @@ def add_brain_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--eps1", type=float, help="learning rate of the conditioning (default 0.3)")
     g.add_argument("--field", choices=("separable", "joint"),
                    help="where channel: separable x then y (the seeds, default) or joint 2-D")  # fmt: skip
+    g.add_argument("--saliency", choices=("off-centre", "on-centre"),
+                   help="saliency filter on the gradient: off-centre (the seeds, default) or "
+                        "on-centre")  # fmt: skip
     g.add_argument("--when-full", choices=("redundant", "adapt", "replace", "associate", "freeze"),
                    help="what the full 500-neuron SAW does with a new view (default redundant)")  # fmt: skip
 
@@ -57,6 +68,12 @@ def brain_params(args: argparse.Namespace):
         if changes:
             where = WhereParams(**{**where.__dict__, **changes})
         kw = {"where": where, "model": args.model or "nm"}
+        if getattr(args, "readout", None) is not None:
+            kw["readout"] = args.readout
+        if getattr(args, "saliency", None) is not None:
+            from dataclasses import replace
+
+            kw["frontend"] = replace(base.frontend, saliency_filter=args.saliency)
         if getattr(args, "when_full", None) is not None:
             from dataclasses import replace
 

@@ -33,6 +33,9 @@ class FrontEndParams:
         Frame size after resampling (320 x 240).
     dog_sigma1_px, dog_sigma2_px : float
         Centre and surround of the difference-of-Gaussians saliency filter (2 and 4 px).
+    saliency_filter : {"off-centre", "on-centre"}
+        The seeds' "convolution between the gradient image and an off-center filter"
+        (surround minus centre, default), or on-centre (centre minus surround, an option).
     inhibition_radius_px : float
         Radius of the local competition between focus points (20 px).
     view_radius_px : float
@@ -60,6 +63,7 @@ class FrontEndParams:
     height_px: int = 240
     dog_sigma1_px: float = 2.0
     dog_sigma2_px: float = 4.0
+    saliency_filter: Literal["off-centre", "on-centre"] = "off-centre"
     inhibition_radius_px: float = 20.0
     view_radius_px: float = 60.0
     n_rings: int = 20
@@ -84,6 +88,10 @@ class FrontEndParams:
                 raise ValueError(f"{name} must be > 0, got {getattr(self, name)}")
         if self.dog_sigma2_px <= self.dog_sigma1_px:
             raise ValueError("dog_sigma2_px must be larger than dog_sigma1_px")
+        if self.saliency_filter not in ("off-centre", "on-centre"):
+            raise ValueError(
+                f"saliency_filter must be off-centre or on-centre, got {self.saliency_filter!r}"
+            )
         if self.min_radius_px >= self.view_radius_px:
             raise ValueError("min_radius_px must be smaller than view_radius_px")
         if self.view_source not in ("gradient", "gray"):
@@ -171,7 +179,8 @@ class FrontEnd:
         return np.sqrt(gx, out=gx)
 
     def saliency(self, grad: np.ndarray) -> np.ndarray:
-        """DoG of the gradient image (centre sigma1 minus surround sigma2), rectified."""
+        """DoG of the gradient image, rectified: surround sigma2 minus centre sigma1
+        (off-centre, the seeds') or centre minus surround (on-centre)."""
         p = self.params
         c = cv2.GaussianBlur(
             grad, _ksize(p.dog_sigma1_px), p.dog_sigma1_px, borderType=cv2.BORDER_REFLECT
@@ -179,7 +188,10 @@ class FrontEnd:
         s = cv2.GaussianBlur(
             grad, _ksize(p.dog_sigma2_px), p.dog_sigma2_px, borderType=cv2.BORDER_REFLECT
         )
-        np.subtract(c, s, out=c)
+        if p.saliency_filter == "off-centre":
+            np.subtract(s, c, out=c)
+        else:
+            np.subtract(c, s, out=c)
         return np.maximum(c, 0.0, out=c)
 
     def focus_points(
