@@ -15,7 +15,9 @@ from berenson.brain import Brain
 from berenson.cli import main
 
 JSON_KEYS = {"n", "label_accuracy", "located_accuracy", "position_error_mean_px",
-             "position_error_sd_px", "per_object", "test_images_per_s"}  # fmt: skip
+             "position_error_sd_px", "per_object", "test_images_per_s", "recognised",
+             "well_located_of_recognised", "position_error_x_mean_px",
+             "position_error_x_sd_px"}  # fmt: skip
 
 
 @pytest.fixture(scope="module")
@@ -65,7 +67,7 @@ def test_learn_options_reach_the_brain(toy, tmp_path, capsys):
                     capsys)  # fmt: skip
     assert rc == 0
     b = Brain.load(out)
-    assert b.labels == ("negative", "positive") and b.params.model == "om"
+    assert b.labels == ("negative", "positive") and b.params.model == "pi"  # om = pi
     assert (
         b.params.where.normalisation_a == 0.7
         and b.params.where.sigma == 3.0
@@ -113,19 +115,35 @@ def test_test_model_option_overrides_the_brain(toy, brain_file, tmp_path, capsys
         )[0]
         == 0
     )
-    assert json.loads(out.read_text())["model"] == "om"
+    assert json.loads(out.read_text())["model"] == "pi"  # om: the seeds' old model, PI
 
 
-@pytest.mark.parametrize("model", ["om", "nm"])
+@pytest.mark.parametrize("model", ["om", "pi", "pvi", "npvi", "nm", "om-valence"])
 def test_eval_with_each_model(toy, tmp_path, capsys, model):
     out, brain = tmp_path / "e.json", tmp_path / "b.npz"
     rc, stdout, _ = _run(["eval", str(toy["learn"]), str(toy["test"]), "--model", model,
                           "--json", str(out), "-o", str(brain)], capsys)  # fmt: skip
     assert rc == 0 and "label right" in stdout
     d = json.loads(out.read_text())
-    assert JSON_KEYS <= set(d) and d["model"] == model and d["n"] == 10
+    name = "pi" if model == "om" else model
+    assert JSON_KEYS <= set(d) and d["model"] == name and d["n"] == 10
     assert d["label_accuracy"] == 1.0
-    assert Brain.load(brain).params.model == model
+    assert Brain.load(brain).params.model == name
+
+
+def test_readout_and_saliency_options(toy, tmp_path, capsys):
+    out, brain = tmp_path / "e.json", tmp_path / "b.npz"
+    rc, _, _ = _run(["eval", str(toy["learn"]), str(toy["test"]), "--readout", "where-winner",
+                     "--saliency", "on-centre", "--json", str(out), "-o", str(brain)],
+                    capsys)  # fmt: skip
+    assert rc == 0
+    b = Brain.load(brain)
+    assert b.params.readout == "where-winner" and b.params.frontend.saliency_filter == "on-centre"
+    assert Brain().params.readout == "what"
+    out2 = tmp_path / "t.json"
+    rc, _, _ = _run(["test", str(brain), str(toy["test"]), "--readout", "what", "--json",
+                     str(out2)], capsys)  # fmt: skip
+    assert rc == 0 and json.loads(out2.read_text())["label_accuracy"] == 1.0
 
 
 def test_eval_plots(toy, tmp_path, capsys):
@@ -140,7 +158,7 @@ def test_eval_plots(toy, tmp_path, capsys):
     for p in plots.iterdir():
         assert p.read_bytes()[:4] == b"\x89PNG"
     d = json.loads(out.read_text())
-    assert d["model"] == "nm" and "om" in d["other_models"]  # Figure 8 compares both
+    assert d["model"] == "nm" and "pi" in d["other_models"]  # Figure 8: OM (PI) vs NM
 
 
 def test_tolerance_changes_located_counts_monotonically(toy, brain_file, tmp_path, capsys):

@@ -32,10 +32,11 @@ def learned(toy):
     return learn_brain(rows, toy["learn"], rng=0, progress=False)
 
 
-def _r(obj, label_ok, err, tol=30.0):
+def _r(obj, label_ok, err, tol=30.0, err_x=float("nan")):
     return ImageResult(image=f"{obj}.png", object=obj, truth_label="positive", truth_xy=(0.0, 0.0),
                        label="positive" if label_ok else "negative", xy=(0.0, 0.0), error_px=err,
-                       label_ok=label_ok, located=bool(label_ok and err <= tol))  # fmt: skip
+                       label_ok=label_ok, located=bool(label_ok and err <= tol),
+                       error_x_px=err_x)  # fmt: skip
 
 
 def test_summary_known_answer():
@@ -52,6 +53,7 @@ def test_summary_known_answer():
     # errors over the images whose label is right only: 10, 40, 20
     assert s["position_error_mean_px"] == pytest.approx(70 / 3)
     assert s["position_error_sd_px"] == pytest.approx(np.std([10, 40, 20], ddof=1))
+    assert s["recognised"] == 3
     assert s["per_object"]["vase"] == {
         "n": 2,
         "label": 1.0,
@@ -61,6 +63,15 @@ def test_summary_known_answer():
     }
     assert s["per_object"]["cat"]["label"] == 0.5 and s["per_object"]["cat"]["located"] == 0.5
     assert s["test_images_per_s"] == 12.5 and s["tolerance_px"] == 30.0
+
+
+def test_summary_x_error_over_the_recognised():
+    res = [_r("vase", True, 10.0, err_x=6.0), _r("vase", True, 40.0, err_x=0.0),
+           _r("cat", False, 5.0, err_x=100.0), _r("cat", True, 20.0, err_x=12.0)]  # fmt: skip
+    s = Evaluation({"pi": res}, 30.0, 1.0).summary("pi")
+    assert s["position_error_x_mean_px"] == pytest.approx(6.0)
+    assert s["position_error_x_sd_px"] == pytest.approx(6.0)
+    assert s["recognised"] == 3 and s["well_located_of_recognised"] == pytest.approx(2 / 3)
 
 
 def test_summary_with_nothing_recognised():
@@ -80,8 +91,12 @@ def test_learn_and_test_on_built_in_images(learned, toy):
     assert learned.labels == ("positive", "negative", "neutral", "surprise")
     assert learned.n_learned_ == 6
     rows = read_annotations(toy["test"], require_centre=True)
-    ev = evaluate(learned, rows, toy["test"], models=("nm", "om"), progress=False)
-    for m in ("nm", "om"):
+    models = ("nm", "npvi", "pvi", "pi", "om-valence", "nm/where-winner")
+    ev = evaluate(learned, rows, toy["test"], models=models, progress=False)
+    # one label for every model of the seeds' readout: one set of recognised images
+    for m in ("npvi", "pvi", "pi"):
+        assert [r.label for r in ev.results[m]] == [r.label for r in ev.results["nm"]]
+    for m in models:
         s = ev.summary(m)
         assert s["n"] == 10
         assert s["label_accuracy"] == 1.0
@@ -136,17 +151,17 @@ def test_bad_learning_image_stops_before_learning(toy, tmp_path):
 def test_eval_sets_with_custom_labels_and_examples(toy, tmp_path):
     brain, ev = eval_sets(toy["learn"], toy["test"], labels=("positive", "negative"),
                           params=BrainParams(model="om"), progress=False, n_examples=3)  # fmt: skip
-    assert brain.labels == ("positive", "negative") and brain.params.model == "om"
-    assert set(ev.results) == {"nm", "om"} and len(ev.examples) == 3
+    assert brain.labels == ("positive", "negative") and brain.params.model == "pi"  # om = pi
+    assert set(ev.results) == {"nm", "pi"} and len(ev.examples) == 3
     img, row, answers = ev.examples[0]
-    assert img.ndim == 2 and set(answers) == {"nm", "om"}
+    assert img.ndim == 2 and set(answers) == {"nm", "pi"}
 
     from berenson.experiments.recognition_plots import write_plots
 
     paths = write_plots(ev, tmp_path / "plots")
     names = sorted(p.name for p in paths)
     assert "figure8_position_error.png" in names
-    assert {"figure9_per_object_nm.png", "figure9_per_object_om.png"} <= set(names)
+    assert {"figure9_per_object_nm.png", "figure9_per_object_pi.png"} <= set(names)
     assert sum(n.startswith("example_") for n in names) == 3
     for p in paths:
         assert p.read_bytes()[:4] == b"\x89PNG"

@@ -134,8 +134,11 @@ def print_summaries(summaries: list[dict], *, title: str) -> None:
     t.add_row(
         "well located of recognised", *[pct(s["well_located_of_recognised"]) for s in summaries]
     )
+    t.add_row("recognised (label right)", *[str(s["recognised"]) for s in summaries])
     t.add_row("position error mean", *[px(s["position_error_mean_px"]) for s in summaries])
     t.add_row("position error sd", *[px(s["position_error_sd_px"]) for s in summaries])
+    t.add_row("x error mean", *[px(s["position_error_x_mean_px"]) for s in summaries])
+    t.add_row("x error sd", *[px(s["position_error_x_sd_px"]) for s in summaries])
     t.add_row("test images / s", *[f"{s['test_images_per_s']:.0f}" for s in summaries])
     Console().print(t)
     objs = sorted(summaries[0]["per_object"])

@@ -23,7 +23,9 @@ def run(args: argparse.Namespace) -> int:
     check_output_path(args.json, "--json")
     brain = Brain.load(args.brain)
     rows = read_annotations(args.test_csv, require_centre=True)
-    model = args.model or brain.params.model
+    from berenson.brain.where import canonical_model
+
+    model = canonical_model(args.model or brain.params.model)
     return report(brain, rows, args, model, source={"brain": str(args.brain)})
 
 
@@ -33,7 +35,11 @@ def report(brain, rows, args: argparse.Namespace, model: str, *, source: dict) -
     from berenson.experiments.recognition import evaluate
     from berenson.io import write_json
 
-    models = (model, "om" if model == "nm" else "nm") if args.plots else (model,)
+    if getattr(args, "readout", None):
+        brain.params = brain.params.replace(readout=args.readout)
+    # with plots, the seeds' comparison: OM (pi) beside NM
+    other = "pi" if model != "pi" else "nm"
+    models = (model, other) if args.plots else (model,)
     ev = evaluate(brain, rows, args.test_csv, models=models, tolerance_px=args.tolerance,
                   progress=not args.quiet, n_examples=6 if args.plots else 0)  # fmt: skip
     summaries = [ev.summary(m) for m in models]

@@ -1,8 +1,10 @@
 """Recognition evaluation: learn from one annotated set, test on another (seeds' protocol).
 
 Metrics per model: label accuracy, located accuracy (label right AND centre within
-``tolerance_px`` in the 320 x 240 frame), position error (mean, sd) over the images whose
-label is right, per object rates, and test speed.
+``tolerance_px`` in the 320 x 240 frame), position error (mean, sd; 2-D and on x alone, the
+seeds' error "between 1 and 320 pixels, the width of our image") over the images whose label
+is right (``recognised``), per object rates, and test speed. With the seeds' readout the label
+is the what channel's for every model, so all models share one set of recognised images.
 """
 
 from __future__ import annotations
@@ -16,7 +18,6 @@ import numpy as np
 
 from berenson._rng import RngLike, as_generator
 from berenson.brain import Brain, BrainParams
-from berenson.brain.where import Model
 from berenson.experiments.annotations import (
     Row,
     check_labels,
@@ -37,6 +38,9 @@ SEEDS = {
     "om_position_error_mean_px": 29.83,  # text also says 34.5
     "nm_position_error_sd_px": 37.4,
     "om_position_error_sd_px": 46.4,
+    "recognised": 870,  # RO-MAN: "the object is well recognised in 870 images" (of 1300)
+    "nm_well_located_count": 696,
+    "om_well_located_count": 604,
 }
 
 
@@ -53,6 +57,7 @@ class ImageResult:
     error_px: float  # NaN when no position
     label_ok: bool
     located: bool
+    error_x_px: float = float("nan")  # |x - true x| (NaN when no position)
 
 
 @dataclass
@@ -71,6 +76,7 @@ class Evaluation:
         label_ok = np.array([r.label_ok for r in res], dtype=bool)
         located = np.array([r.located for r in res], dtype=bool)
         err = np.array([r.error_px for r in res if r.label_ok], dtype=float)
+        err_x = np.array([r.error_x_px for r in res if r.label_ok], dtype=float)
         per: dict[str, dict] = {}
         for r in res:
             d = per.setdefault(r.object, {"n": 0, "label": 0, "located": 0})
@@ -93,6 +99,9 @@ class Evaluation:
             "well_located_of_recognised": float(located.sum() / n_ok) if n_ok else 0.0,
             "position_error_mean_px": float(np.mean(err)) if len(err) else None,
             "position_error_sd_px": float(np.std(err, ddof=1)) if len(err) > 1 else None,
+            "recognised": n_ok,
+            "position_error_x_mean_px": float(np.mean(err_x)) if len(err_x) else None,
+            "position_error_x_sd_px": float(np.std(err_x, ddof=1)) if len(err_x) > 1 else None,
             "tolerance_px": self.tolerance_px,
             "per_object": per_object,
             "test_images_per_s": self.test_images_per_s,
@@ -129,12 +138,14 @@ def evaluate(
     rows: Sequence[Row],
     csv_path: str | Path,
     *,
-    models: Sequence[Model] = ("nm",),
+    models: Sequence[str] = ("nm",),
     tolerance_px: float = 30.0,
     progress: bool = True,
     n_examples: int = 0,
 ) -> Evaluation:
-    """Test ``brain`` on annotated rows (all with a centre) for each model in ``models``."""
+    """Test ``brain`` on annotated rows (all with a centre) for each model in ``models``
+    (``"MODEL"`` or ``"MODEL/READOUT"``, see :meth:`Brain.answer_models`), all from one
+    perception per image."""
     rows = list(rows)
     check_labels(rows, brain.labels, csv_path)
     for r in rows:
@@ -158,15 +169,16 @@ def evaluate(
         tx, ty = r.x * sx, r.y * sy
         for m, a in answers.items():
             if a.position is None:
-                err = float("nan")
+                err = err_x = float("nan")
             else:
                 err = float(np.hypot(a.position[0] - tx, a.position[1] - ty))
+                err_x = float(abs(a.position[0] - tx))
             label_ok = a.label == r.label
             results[m].append(
                 ImageResult(
                     image=str(r.image), object=r.object, truth_label=r.label, truth_xy=(tx, ty),
                     label=a.label, xy=a.position, error_px=err, label_ok=label_ok,
-                    located=bool(label_ok and err <= tolerance_px),
+                    located=bool(label_ok and err <= tolerance_px), error_x_px=err_x,
                 )
             )  # fmt: skip
         if k in ex_idx:
@@ -182,7 +194,7 @@ def eval_sets(
     *,
     params: BrainParams | None = None,
     labels: Sequence[str] | None = None,
-    models: Sequence[Model] = ("nm", "om"),
+    models: Sequence[str] = ("nm", "pi"),
     tolerance_px: float = 30.0,
     rng: RngLike = 0,
     progress: bool = True,

@@ -11,9 +11,10 @@ from berenson.plotting import pyplot, save_figure, value_colour
 
 
 def figure8(ev: Evaluation, path: str | Path) -> Path:
-    """Histograms of the position error over recognised images, OM (top) vs NM (bottom)."""
+    """Histograms of the position error over recognised images, OM (top: PI, the seeds' old
+    model) vs NM (bottom)."""
     plt = pyplot()
-    models = [m for m in ("om", "nm") if m in ev.results]
+    models = [m for m in ("pi", "om", "nm") if m in ev.results]
     fig, axes = plt.subplots(len(models), 1, figsize=(7, 2.8 * len(models)), squeeze=False)
     bins = np.arange(0, 330, 10)
     for ax, m in zip(axes[:, 0], models, strict=True):
@@ -21,7 +22,7 @@ def figure8(ev: Evaluation, path: str | Path) -> Path:
         err = err[np.isfinite(err)]
         ax.hist(np.clip(err, 0, 319), bins=bins, color="#1f77b4" if m == "nm" else "#ff7f0e")
         ax.axvline(ev.tolerance_px, color="k", ls="--", lw=1, label=f"{ev.tolerance_px:g} px")
-        title = "with competition (NM)" if m == "nm" else "without competition (OM)"
+        title = "with competition (NM)" if m == "nm" else "without competition (OM = PI)"
         mean = f", mean {err.mean():.1f} px, sd {err.std(ddof=1):.1f}" if len(err) > 1 else ""
         ax.set_title(f"{title}: {len(err)} recognised{mean}", fontsize=10)
         ax.set_xlabel("position error (px, 320x240 frame)")
@@ -75,7 +76,8 @@ def write_plots(ev: Evaluation, out_dir: str | Path) -> list[Path]:
     out = Path(out_dir)
     paths = [figure8(ev, out / "figure8_position_error.png")]
     for m in ev.results:
-        paths.append(figure9(ev, out / f"figure9_per_object_{m}.png", model=m))
+        name = m.replace("/", "-")
+        paths.append(figure9(ev, out / f"figure9_per_object_{name}.png", model=m))
     model = "nm" if "nm" in ev.results else next(iter(ev.results))
     for i, (img, row, answers) in enumerate(ev.examples):
         tx, ty = row.x * 320 / img.shape[1], row.y * 240 / img.shape[0]
