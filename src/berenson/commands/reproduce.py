@@ -53,6 +53,7 @@ def run(args: argparse.Namespace) -> int:
     from berenson.commands.scenes import parse_params
     from berenson.errors import BerensonError
     from berenson.experiments.reproduce import (
+        comparison_header,
         comparison_rows,
         family,
         run_recognition,
@@ -76,13 +77,14 @@ def run(args: argparse.Namespace) -> int:
                               seed=args.seed, test_per_object=args.test_per_object, params=params,
                               progress=not args.quiet, scene_params=scene_params)  # fmt: skip
     console = Console()
+    wide = Console(width=max(console.width, 190))  # eight columns: wrap no figure
     for res in results:
         t = Table(title=f"{args.entry}: {res.kind} scenes, seed {args.seed}")
-        for col in ("figure", "seeds", "OM", "NM"):
+        for col in comparison_header(res):
             t.add_column(col, justify="left" if col in ("figure", "seeds") else "right")
         for row in comparison_rows(res):
             t.add_row(*row)
-        console.print(t)
+        wide.print(t)
     write_report(results, out, entry=args.entry, params=params, scene_params=scene_params)
     console.print(f"report: {out / (args.entry + '.md')}, {out / (args.entry + '.json')}")
     return 0

@@ -71,7 +71,7 @@ class KindResult:
     evaluation: Evaluation
 
     def summaries(self) -> dict[str, dict]:
-        return {m: self.evaluation.summary(m) for m in ("om", "nm")}
+        return {m: self.evaluation.summary(m) for m in self.evaluation.results}
 
 
 def scenes_for(kind: str, out_dir: Path, *, data_dir: Path | None, seed: int,
@@ -122,20 +122,34 @@ def run_recognition(
     progress: bool = True,
     scene_params: SceneParams | None = None,
 ) -> list[KindResult]:
-    """Build the scenes and evaluate OM and NM on each kind (same learned brain for both)."""
+    """Build the scenes and evaluate every step of the ablation and the first implementation's
+    readouts on each kind (one learned brain, one perception per test image for all)."""
     results = []
     for kind in kinds:
         d = scenes_for(kind, out_dir, data_dir=data_dir, seed=seed, test_per_object=test_per_object,
                        progress=progress, scene_params=scene_params)  # fmt: skip
-        _, ev = eval_sets(d / "learn.csv", d / "test.csv", params=params, models=("nm", "om"),
+        _, ev = eval_sets(d / "learn.csv", d / "test.csv", params=params, models=COLUMNS,
                           rng=seed, progress=progress, n_examples=6)  # fmt: skip
         results.append(KindResult(kind, d, ev))
     return results
 
 
-def comparison_rows(res: KindResult) -> list[tuple[str, str, str, str]]:
-    """(figure, seeds, OM, NM) rows for printing and the markdown report."""
+#: The models of the recognition table, in order: the ablation (the seeds' OM = PI, then one
+#: stage added per column up to NM), then the first implementation's readouts.
+COLUMNS: tuple[str, ...] = ("pi", "pvi", "npvi", "nm", "om-valence", "nm/where-winner")
+COLUMN_TITLES = {"pi": "OM = PI", "pvi": "PVI", "npvi": "NPVI", "nm": "NM",
+                 "om-valence": "OM-valence (w-w)", "nm/where-winner": "NM (w-w)"}  # fmt: skip
+
+
+def comparison_header(res: KindResult) -> list[str]:
+    """The columns of :func:`comparison_rows`: figure, seeds, then one per model."""
+    return ["figure", "seeds"] + [COLUMN_TITLES.get(m, m) for m in res.evaluation.results]
+
+
+def comparison_rows(res: KindResult) -> list[list[str]]:
+    """(figure, seeds, one cell per model) rows for printing and the markdown report."""
     s = res.summaries()
+    models = list(s)
 
     def pct(v: float | None) -> str:
         return "-" if v is None else f"{100 * v:.1f} %"
@@ -143,20 +157,26 @@ def comparison_rows(res: KindResult) -> list[tuple[str, str, str, str]]:
     def px(v: float | None) -> str:
         return "-" if v is None else f"{v:.1f}"
 
-    om, nm = s["om"], s["nm"]
+    def row(name: str, seeds: str, cell) -> list[str]:
+        return [name, seeds, *[cell(s[m]) for m in models]]
+
     return [
-        ("test images", "1300", str(om["n"]), str(nm["n"])),
-        ("label right (Paladyn)", f"{pct(SEEDS['label_accuracy'])} (892)",
-         f"{pct(om['label_accuracy'])} ({om['label_count']})", f"{pct(nm['label_accuracy'])} ({nm['label_count']})"),
-        ("label right and within 30 px (Paladyn)", f"{pct(SEEDS['located_accuracy'])} (747)",
-         f"{pct(om['located_accuracy'])} ({om['located_count']})", f"{pct(nm['located_accuracy'])} ({nm['located_count']})"),
-        ("well located of recognised (RO-MAN)", "OM 69.4 % (604/870), NM 80 % (696/870)",
-         pct(om["well_located_of_recognised"]), pct(nm["well_located_of_recognised"])),
-        ("position error mean, px (Table II)", "OM 29.83 (text: 34.5), NM 25",
-         px(om["position_error_mean_px"]), px(nm["position_error_mean_px"])),
-        ("position error sd, px (Table II)", "OM 46.4, NM 37.4",
-         px(om["position_error_sd_px"]), px(nm["position_error_sd_px"])),
-        ("chance (4 values)", "25 %", "", ""),
+        row("test images", "1300", lambda d: str(d["n"])),
+        row("label right (Paladyn)", f"{pct(SEEDS['label_accuracy'])} (892)",
+            lambda d: f"{pct(d['label_accuracy'])} ({d['label_count']})"),
+        row("label right and within 30 px (Paladyn)", f"{pct(SEEDS['located_accuracy'])} (747)",
+            lambda d: f"{pct(d['located_accuracy'])} ({d['located_count']})"),
+        row("recognised (RO-MAN)", "870", lambda d: str(d["recognised"])),
+        row("well located of recognised (RO-MAN)", "OM 69.4 % (604), NM 80 % (696)",
+            lambda d: f"{pct(d['well_located_of_recognised'])} ({d['located_count']})"),
+        row("position error mean, px (Table II)", "OM 29.83 (text: 34.5), NM 25",
+            lambda d: px(d["position_error_mean_px"])),
+        row("position error sd, px (Table II)", "OM 46.4, NM 37.4",
+            lambda d: px(d["position_error_sd_px"])),
+        row("x error mean, px", "(Table II's range, 1-320 px, is the width)",
+            lambda d: px(d["position_error_x_mean_px"])),
+        row("x error sd, px", "", lambda d: px(d["position_error_x_sd_px"])),
+        row("chance (4 values)", "25 %", lambda d: ""),
     ]  # fmt: skip
 
 
@@ -176,14 +196,24 @@ def write_report(results: list[KindResult], out_dir: Path, *, entry: str, params
             if entry == "roman2017-fig8":
                 figure8(res.evaluation, figdir / "figure8_position_error.png")
             elif entry == "roman2017-fig9":
-                for m in ("om", "nm"):
+                for m in ("pi", "nm"):
                     figure9(res.evaluation, figdir / f"figure9_per_object_{m}.png", model=m)
             else:
                 write_plots(res.evaluation, figdir)
-        doc["kinds"][res.kind] = {"scenes": str(res.scenes_dir), **res.summaries()}
-        md += [f"## {res.kind} scenes ({res.scenes_dir})", "", "| figure | seeds | OM | NM |",
-               "|---|---|---|---|"]  # fmt: skip
-        md += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in comparison_rows(res)]
+        summaries = res.summaries()
+        if "pi" in summaries:  # the key of the first implementation: om is now an alias of pi
+            summaries["om"] = {**summaries["pi"], "model": "om"}
+        doc["kinds"][res.kind] = {"scenes": str(res.scenes_dir), **summaries}
+        header = comparison_header(res)
+        md += [f"## {res.kind} scenes ({res.scenes_dir})", "", "| " + " | ".join(header) + " |",
+               "|" + "---|" * len(header)]  # fmt: skip
+        md += ["| " + " | ".join(r) + " |" for r in comparison_rows(res)]
+        md += [
+            "",
+            "OM = PI is the seeds' old model; PVI, NPVI and NM add value modulation, "
+            "normalisation and competition; (w-w): the where-winner readout of the first "
+            "implementation (label and position from the field's overall winner).",
+        ]
         md += ["", f"Figures: `{figdir}`", ""]
     write_text(out_dir / f"{entry}.md", "\n".join(md) + "\n")
     write_json(out_dir / f"{entry}.json", doc)
