@@ -6,6 +6,7 @@ import argparse
 
 from berenson.errors import BerensonError
 
+DEFAULT_LABELS = "positive,negative,neutral,surprise"
 HELP = "build recognition scenes (COIL objects, paintings on walls, built-in or your images)"
 
 
@@ -13,24 +14,28 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("out_dir", metavar="OUT_DIR", help="folder to write (must be empty or new)")
     p.add_argument(
         "--kind",
-        choices=("coil", "paintings", "builtin", "folder"),
+        choices=("coil", "paintings", "builtin", "folder", "multi", "multi-paintings"),
         required=True,
         help="coil: COIL-100 objects in clutter; paintings: paintings on museum walls; "
         "builtin: scikit-image's images on walls (no data needed); folder: your images "
-        "as artworks",
+        "as artworks; multi: two or three learned objects of different values per view in "
+        "textured clutter, with neutral and two-valued objects (scikit-image's images, or "
+        "--source DIR); multi-paintings: the same with the shared dev paintings",
     )
     p.add_argument(
         "--source",
         metavar="DIR",
         help="image folder (default: the shared dev data for coil/paintings; needed for folder)",
     )
-    p.add_argument("--objects", type=int, default=13, help="objects (default 13)")
+    p.add_argument("--objects", type=int, help="objects (default 13; multi: 6 targets)")
     p.add_argument("--learn-per-object", type=int, default=10, help="learning images (default 10)")
-    p.add_argument("--test-per-object", type=int, default=100, help="test images (default 100)")
+    p.add_argument(
+        "--test-per-object", type=int, help="test images (default 100; multi: 20 per target)"
+    )
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.add_argument(
         "--labels",
-        default="positive,negative,neutral,surprise",
+        default=DEFAULT_LABELS,
         help="comma-separated values to learn (default positive,negative,neutral,surprise)",
     )
     p.add_argument(
@@ -48,14 +53,16 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
-def parse_params(items: list[str]) -> object:
-    """``SceneParams`` with ``NAME=VALUE`` overrides (ranges as ``LOW,HIGH``)."""
+def parse_params(items: list[str], cls: type | None = None) -> object:
+    """``SceneParams`` (or ``cls``, e.g. ``MultiParams``) with ``NAME=VALUE`` overrides
+    (ranges as ``LOW,HIGH``)."""
     import dataclasses
 
     from berenson.experiments.scenes import SceneParams
 
-    fields = {f.name: f for f in dataclasses.fields(SceneParams)}
-    defaults = SceneParams()
+    cls = cls or SceneParams
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    defaults = cls()
     changes: dict[str, object] = {}
     for item in items:
         name, sep, text = item.partition("=")
@@ -83,33 +90,55 @@ def parse_params(items: list[str]) -> object:
             raise BerensonError(f"{name}: cannot read {text!r}", path="--param") from None
         changes[name] = value
     try:
-        return SceneParams(**changes)  # type: ignore[arg-type]
+        return cls(**changes)
     except ValueError as exc:
         raise BerensonError(str(exc), path="--param") from None
 
 
+def _or(value: int | None, default: int) -> int:
+    return default if value is None else value
+
+
 def run(args: argparse.Namespace) -> int:
-    from rich.console import Console
+    from berenson.experiments.scenes import build_scenes
 
-    from berenson.experiments.scenes import build_scenes, preview
-
-    params = parse_params(args.param)
     labels = [s.strip() for s in str(args.labels).split(",")]
     if any(not s for s in labels):
         raise BerensonError(f"empty label in {args.labels!r}", path="--labels")
+    if args.kind.startswith("multi"):
+        from berenson.experiments.scenes_multi import MultiParams, build_multi_scenes
+
+        if args.labels != DEFAULT_LABELS:
+            raise BerensonError("the multi kinds use the four emotional values", path="--labels")
+        scenes = build_multi_scenes(
+            args.out_dir, kind=args.kind, source=args.source, n_objects=_or(args.objects, 6),
+            learn_per_object=args.learn_per_object, test_per_object=_or(args.test_per_object, 20),
+            params=parse_params(args.param, MultiParams), rng=args.seed,
+            progress=not args.quiet, overwrite=args.force,
+        )  # fmt: skip
+        return _done(scenes, args)
+    params = parse_params(args.param)
     scenes = build_scenes(
         args.out_dir,
         kind=args.kind,
         source=args.source,
-        n_objects=args.objects,
+        n_objects=_or(args.objects, 13),
         learn_per_object=args.learn_per_object,
-        test_per_object=args.test_per_object,
+        test_per_object=_or(args.test_per_object, 100),
         labels=labels,
         params=params,
         rng=args.seed,
         progress=not args.quiet,
         overwrite=args.force,
     )
+    return _done(scenes, args)
+
+
+def _done(scenes, args: argparse.Namespace) -> int:
+    from rich.console import Console
+
+    from berenson.experiments.scenes import preview
+
     if not args.no_preview:
         preview(scenes, scenes.out_dir / "preview.png")
     con = Console(highlight=False)

@@ -16,7 +16,7 @@ Three families:
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from berenson.brain import BrainParams
@@ -48,7 +48,7 @@ SURVEY_ENTRIES = {
 }
 RECOGNITION_ENTRIES = dict(ENTRIES)
 ENTRIES = {**RECOGNITION_ENTRIES, **POPULATION_ENTRIES, **SURVEY_ENTRIES}
-KINDS = ("coil", "paintings", "builtin")
+KINDS = ("coil", "paintings", "builtin", "multi", "multi-paintings")
 
 
 def family(entry: str) -> str:
@@ -81,6 +81,9 @@ def scenes_for(kind: str, out_dir: Path, *, data_dir: Path | None, seed: int,
     ``out_dir``; a folder built with other parameters is rebuilt."""
     from berenson.experiments.scenes import build_scenes
 
+    if kind.startswith("multi"):
+        return _multi_scenes_for(kind, out_dir, data_dir=data_dir, seed=seed,
+                                 test_per_object=test_per_object, progress=progress)  # fmt: skip
     sp = scene_params or SceneParams()
 
     source = None
@@ -109,6 +112,44 @@ def scenes_for(kind: str, out_dir: Path, *, data_dir: Path | None, seed: int,
                  test_per_object=test_per_object, rng=seed, progress=progress,
                  overwrite=meta.exists(), params=sp)  # fmt: skip
     return target
+
+
+def _multi_scenes_for(kind: str, out_dir: Path, *, data_dir: Path | None, seed: int,
+                      test_per_object: int, progress: bool) -> Path:  # fmt: skip
+    """:func:`scenes_for` for the multi-object kinds (6 targets, 10 learning images each)."""
+    from berenson.experiments.scenes_multi import MultiParams, build_multi_scenes
+
+    source = None
+    if kind == "multi-paintings":
+        source = (data_dir or dev_data_dir()) / "aic-paintings"
+        if not source.is_dir():
+            raise BerensonError(
+                "multi-paintings scenes need the shared dev paintings; not found (set "
+                "BERENSON_DATA or --data, or use --kind multi)",
+                path=source,
+            )
+    target = out_dir / f"scenes-{kind}-seed{seed}-t{test_per_object}"
+    meta = target / "scenes.json"
+    want = {"complete": True, "kind": kind, "seed": seed, "n_objects": 6, "learn_per_object": 10,
+            "test_per_object": test_per_object, "source": None if source is None else str(source),
+            "params": asdict(MultiParams())}  # fmt: skip
+    if meta.exists():
+        try:
+            info = json.loads(meta.read_text())
+            if all(info.get(k) == (list(v) if isinstance(v, tuple) else v) for k, v in want.items()
+                   if k != "params") and _same_params(info.get("params"), want["params"]):  # fmt: skip
+                return target
+        except (OSError, ValueError, TypeError):
+            pass
+    build_multi_scenes(target, kind=kind, source=source, n_objects=6, learn_per_object=10,
+                       test_per_object=test_per_object, rng=seed, progress=progress,
+                       overwrite=meta.exists())  # fmt: skip
+    return target
+
+
+def _same_params(got: object, want: dict) -> bool:
+    """JSON round trip turns tuples into lists: compare through JSON."""
+    return json.loads(json.dumps(got)) == json.loads(json.dumps(want))
 
 
 def run_recognition(
