@@ -20,6 +20,30 @@ def test_every_entry_has_a_family() -> None:
             "roman2017-table2", "roman2017-fig8", "roman2017-fig9"} <= set(ENTRIES)  # fmt: skip
 
 
+def test_recognition_ablation_on_multi_object_scenes(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "r"
+    args = ["reproduce", "recognition", "--kind", "multi", "--test-per-object", "1"]
+    assert main([*args, "--out", str(out), "--quiet"]) == 0
+    printed = capsys.readouterr().out
+    for col in ("OM = PI", "PVI", "NPVI", "NM", "OM-valence (w-w)", "NM (w-w)"):
+        assert col in printed
+    kind = json.loads((out / "recognition.json").read_text())["kinds"]["multi"]
+    assert {"pi", "pvi", "npvi", "nm", "om-valence", "nm/where-winner", "om"} <= set(kind)
+    # the seeds' readout: one label, one set of recognised images for every step
+    assert len({kind[m]["recognised"] for m in ("pi", "pvi", "npvi", "nm")}) == 1
+    assert kind["om"]["well_located_of_recognised"] == kind["pi"]["well_located_of_recognised"]
+    for key in ("recognised", "well_located_of_recognised", "position_error_x_mean_px",
+                "position_error_x_sd_px", "position_error_mean_px"):  # fmt: skip
+        assert key in kind["nm"]
+    # cached: the second run reuses the scenes
+    scenes = out / "scenes-multi-seed0-t1" / "scenes.json"
+    before = scenes.read_text()
+    assert main([*args, "--out", str(out), "--quiet"]) == 0
+    assert scenes.read_text() == before
+
+
 def test_recognition_entry_builtin(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "r"
     args = ["reproduce", "roman2017-fig8", "--kind", "builtin", "--test-per-object", "2"]

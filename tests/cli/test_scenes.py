@@ -106,3 +106,15 @@ def test_scenes_param_overrides(tmp_path: Path, capsys: pytest.CaptureFixture[st
         assert main(["scenes", str(tmp_path / "x"), "--kind", "builtin", "--param", bad]) == 2
         err = capsys.readouterr().err.strip()
         assert err.startswith("berenson: error: --param") and needle in err and "\n" not in err
+
+
+def test_scenes_multi_end_to_end(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "m"
+    args = ["scenes", str(out), "--kind", "multi", "--param", "three_objects=1", *SMALL]
+    assert main(args) == 0
+    assert "of 7 objects" in capsys.readouterr().out  # 3 targets, 2 neutral, 2 two-valued
+    with open(out / "test.csv", encoding="utf-8", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) == 6 and all(r["target"] and len(r["others"].split(";")) == 2 for r in rows)
+    assert main(["scenes", str(tmp_path / "x"), "--kind", "multi", "--param", "bogus=1"]) == 2
+    assert main(["scenes", str(tmp_path / "y"), "--kind", "multi", "--labels", "a,b"]) == 2
