@@ -375,3 +375,17 @@ def test_ambiguity_leaves_the_answer_alone() -> None:
     assert a.ambiguity == 1.0 and c.ambiguity == 0.0
     assert a.label == c.label and a.position == c.position
     assert np.array_equal(a.competition, c.competition)
+
+
+def test_a_view_taught_two_values_carries_both():
+    """Re-teaching the same image with another value trains the same neurons (net = 1 >
+    0.98): their OEV spreads over both values, as the seeds' dissociation needs."""
+    b = Brain(labels=("positive", "negative", "neutral"))
+    img = IM.scene("coins", 160, 120)
+    b.learn(img, "positive")
+    n = b.n_neurons
+    b.learn(img, "negative")
+    assert b.n_neurons == n  # no new neuron: the same views
+    w = b.values.weights_[:n]
+    np.testing.assert_allclose(w[:, 0], 0.3 * 0.7, atol=1e-9)  # 0.3, then - 0.3 * 0.3
+    np.testing.assert_allclose(w[:, 1], 0.3, atol=1e-9)

@@ -44,6 +44,11 @@ def test_roles_labels_and_reteaching(built: Path) -> None:
         else:
             assert len(taught[name]) == 1 and taught[name] <= {"positive", "negative", "surprise"}
     assert taught["clutter"] == {"neutral"}  # the walls taught neutral
+    # re-teaching shows the same image again with the other value
+    two = [r for r in learn if roles.get(r["object"]) == "two-valued"]
+    for a, b in zip(two[::2], two[1::2], strict=True):
+        assert (a["label"], b["label"]) == ("positive", "negative")
+        assert (built / a["image"]).read_bytes() == (built / b["image"]).read_bytes()
     # the teacher centres the object when learning
     assert all(abs(float(r["x"]) - 159.5) <= 4 and abs(float(r["y"]) - 119.5) <= 4 for r in learn)
 

@@ -117,7 +117,7 @@ def scenes_for(kind: str, out_dir: Path, *, data_dir: Path | None, seed: int,
 def _multi_scenes_for(kind: str, out_dir: Path, *, data_dir: Path | None, seed: int,
                       test_per_object: int, progress: bool) -> Path:  # fmt: skip
     """:func:`scenes_for` for the multi-object kinds (6 targets, 10 learning images each)."""
-    from berenson.experiments.scenes_multi import MultiParams, build_multi_scenes
+    from berenson.experiments.scenes_multi import FORMAT_VERSION, MultiParams, build_multi_scenes
 
     source = None
     if kind == "multi-paintings":
@@ -130,7 +130,8 @@ def _multi_scenes_for(kind: str, out_dir: Path, *, data_dir: Path | None, seed: 
             )
     target = out_dir / f"scenes-{kind}-seed{seed}-t{test_per_object}"
     meta = target / "scenes.json"
-    want = {"complete": True, "kind": kind, "seed": seed, "n_objects": 6, "learn_per_object": 10,
+    want = {"complete": True, "format_version": FORMAT_VERSION, "kind": kind, "seed": seed,
+            "n_objects": 6, "learn_per_object": 10,
             "test_per_object": test_per_object, "source": None if source is None else str(source),
             "params": asdict(MultiParams())}  # fmt: skip
     if meta.exists():

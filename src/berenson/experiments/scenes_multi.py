@@ -9,8 +9,8 @@ three). The other scene kinds put one learned object in each view; this one puts
   negative or surprise, balanced); each test view has one target, whose value and centre are
   the row's ``label``, ``x``, ``y`` (and its name the ``target`` column);
 - **neutral objects** (walls, doors: ``n_neutral``): artworks taught *neutral*;
-- **two-valued objects** (``n_two_valued``): artworks taught positive in half their learning
-  images and negative in the other half (re-teaching), so their views carry two values;
+- **two-valued objects** (``n_two_valued``): each learning image taught positive, then the
+  same image again negative (re-teaching), so that the same neurons carry two values;
 - **clutter**: heavily textured backgrounds (two of scikit-image's textures blended, with
   random shapes), taught neutral in ``learn_per_object`` bare views when ``teach_clutter``.
 
@@ -56,7 +56,7 @@ KINDS = ("multi", "multi-paintings")
 TARGET_LABELS = ("positive", "negative", "surprise")
 LABELS = ("positive", "negative", "neutral", "surprise")
 CSV_HEADER = ("image", "label", "x", "y", "object", "target", "case", "others")
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2  # 2: two-valued objects re-taught on the same image
 
 Range = tuple[float, float]
 
@@ -298,11 +298,16 @@ def build_multi_scenes(
         for item, ig in zip(items, g_learn.spawn(len(items)), strict=True):
             for k, g in enumerate(ig.spawn(learn_per_object)):
                 label = item.label
-                if item.role == "two-valued":  # re-teaching: half positive, half negative
-                    label = "positive" if k % 2 == 0 else "negative"
-                art = _sized(item, p.height_px * float(g.uniform(*p.learn_height)), g)
-                centre = (cx + float(g.uniform(-4, 4)), cy + float(g.uniform(-4, 4)))
-                img = _finish(_paste(clutter(g, shape, p), art, centre), g, p)
+                reteach = item.role == "two-valued" and k % 2 == 1
+                if item.role == "two-valued":
+                    # re-teaching: the same image taught positive, then negative, so that the
+                    # same neurons learn both values (a new image would recruit new neurons
+                    # at the learning vigilance 0.98 and nothing would dissociate)
+                    label = "negative" if reteach else "positive"
+                if not reteach:
+                    art = _sized(item, p.height_px * float(g.uniform(*p.learn_height)), g)
+                    centre = (cx + float(g.uniform(-4, 4)), cy + float(g.uniform(-4, 4)))
+                    img = _finish(_paste(clutter(g, shape, p), art, centre), g, p)
                 rel = f"learn/{item.name}_{k:03d}.png"
                 write_image(out / rel, img)
                 learn_rows.append((rel, label, float(centre[0]), float(centre[1]), item.name))
@@ -347,4 +352,4 @@ def build_multi_scenes(
                     len(learn_rows), len(test_rows), LABELS)  # fmt: skip
 
 
-__all__ = ["CSV_HEADER", "KINDS", "MultiParams", "build_multi_scenes", "clutter"]
+__all__ = ["CSV_HEADER", "FORMAT_VERSION", "KINDS", "MultiParams", "build_multi_scenes", "clutter"]
