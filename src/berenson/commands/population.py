@@ -38,7 +38,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="P1's second lab learning: new images of the lab objects (default) or "
                         "images of its own T1 learning database, relearned (the seed's "
                         "'weights reinforced, outputs identical')")  # fmt: skip
-    s.add_argument("--model", choices=("nm", "om"), default="nm", help="brain model (nm)")
+    s.add_argument("--model", choices=("pi", "pvi", "npvi", "nm", "om-valence", "om"), default="nm",
+                   help="brain model (nm; see berenson eval --help)")  # fmt: skip
     s.add_argument("--neurons", type=int, metavar="N",
                    help="SAW neurons per robot (default the seeds' 500; more keeps every lab view)")  # fmt: skip
     s.add_argument("--when-full", choices=("associate", "redundant", "adapt", "replace", "freeze"), default="associate",

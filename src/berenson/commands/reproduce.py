@@ -38,7 +38,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--test-per-object", type=int, default=100, help="test images per object (seeds: 100)"
     )
-    p.add_argument("--model", choices=("nm", "om"), default="nm", help=argparse.SUPPRESS)
+    p.add_argument("--model", choices=("pi", "pvi", "npvi", "nm", "om-valence", "om"), default="nm",
+                   help=argparse.SUPPRESS)  # fmt: skip
     p.add_argument("--quiet", action="store_true", help="no progress bars")
     add_brain_options(p)
 
@@ -136,7 +137,7 @@ def _run_population(args: argparse.Namespace) -> int:
 _RECOGNITION_ONLY = {"param": "--param", "test_per_object": "--test-per-object",
                      "labels": "--labels", "normalisation_a": "--normalisation-a",
                      "sigma": "--sigma", "eps1": "--eps1", "field": "--field",
-                     "when_full": "--when-full"}  # fmt: skip
+                     "when_full": "--when-full", "saliency": "--saliency"}  # fmt: skip
 
 
 def _no_recognition_options(args: argparse.Namespace, kind: str) -> None:
