@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from berenson.brain.where import (
     STEPS,
@@ -295,3 +297,28 @@ def test_model_names():
     assert canonical_model("om") == "pi" and canonical_model("nm") == "nm"
     with pytest.raises(ValueError, match="model"):
         canonical_model("xm")
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.integers(1, 12),
+    st.integers(0, 2**31 - 1),
+    st.floats(0.1, 10.0),
+)
+def test_readout_invariants(k: int, seed: int, scale: float) -> None:
+    """PI ignores the values; every step's peak is unchanged when all values are scaled by
+    one positive factor (each field is positively homogeneous in the values)."""
+    rng = np.random.default_rng(seed)
+    c = rng.uniform(0, M, k)
+    w = rng.uniform(0.78, 1.0, k)
+    v = rng.uniform(0, 0.4, (k, 3))
+    p = _params(A_DEFAULT)
+    f = fields(c, w, v, M, p)
+    g = fields(c, w, scale * v, M, p)
+    h = fields(c, w, v[:, ::-1], M, p)
+    e = what_label(v, np.ones(k, bool))
+    assert what_label(scale * v, np.ones(k, bool)) == e
+    np.testing.assert_allclose(h.pi, f.pi)
+    for m in STEPS:
+        np.testing.assert_allclose(g.field(m), f.field(m) * (1.0 if m == "pi" else scale),
+                                   rtol=1e-9, atol=1e-12)  # fmt: skip
