@@ -118,3 +118,10 @@ def test_scenes_multi_end_to_end(tmp_path: Path, capsys: pytest.CaptureFixture[s
     assert len(rows) == 6 and all(r["target"] and len(r["others"].split(";")) == 2 for r in rows)
     assert main(["scenes", str(tmp_path / "x"), "--kind", "multi", "--param", "bogus=1"]) == 2
     assert main(["scenes", str(tmp_path / "y"), "--kind", "multi", "--labels", "a,b"]) == 2
+
+
+def test_scenes_museum_end_to_end(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "mu"
+    assert main(["scenes", str(out), "--kind", "museum", "--test-per-object", "1", "--quiet"]) == 0
+    assert "13 test images of 17 objects" in capsys.readouterr().out
+    assert main(["scenes", str(tmp_path / "z"), "--kind", "museum", "--param", "x=1"]) == 2

@@ -14,13 +14,15 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("out_dir", metavar="OUT_DIR", help="folder to write (must be empty or new)")
     p.add_argument(
         "--kind",
-        choices=("coil", "paintings", "builtin", "folder", "multi", "multi-paintings"),
+        choices=("coil", "paintings", "builtin", "folder", "multi", "multi-paintings", "museum"),
         required=True,
         help="coil: COIL-100 objects in clutter; paintings: paintings on museum walls; "
         "builtin: scikit-image's images on walls (no data needed); folder: your images "
         "as artworks; multi: two or three learned objects of different values per view in "
         "textured clutter, with neutral and two-valued objects (scikit-image's images, or "
-        "--source DIR); multi-paintings: the same with the shared dev paintings",
+        "--source DIR); multi-paintings: the same with the shared dev paintings; museum: the "
+        "simulated camera's views of the built-in museum, two or more artworks in each test "
+        "view (--test-per-object x 13 test views)",
     )
     p.add_argument(
         "--source",
@@ -105,6 +107,16 @@ def run(args: argparse.Namespace) -> int:
     labels = [s.strip() for s in str(args.labels).split(",")]
     if any(not s for s in labels):
         raise BerensonError(f"empty label in {args.labels!r}", path="--labels")
+    if args.kind == "museum":
+        from berenson.experiments.scenes_museum import build_museum_scenes
+
+        if args.labels != DEFAULT_LABELS or args.source or args.param:
+            raise BerensonError("--kind museum takes no --labels, --source or --param")
+        scenes = build_museum_scenes(
+            args.out_dir, test_views=13 * _or(args.test_per_object, 20), rng=args.seed,
+            progress=not args.quiet, overwrite=args.force,
+        )  # fmt: skip
+        return _done(scenes, args)
     if args.kind.startswith("multi"):
         from berenson.experiments.scenes_multi import MultiParams, build_multi_scenes
 

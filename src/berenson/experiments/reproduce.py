@@ -48,7 +48,7 @@ SURVEY_ENTRIES = {
 }
 RECOGNITION_ENTRIES = dict(ENTRIES)
 ENTRIES = {**RECOGNITION_ENTRIES, **POPULATION_ENTRIES, **SURVEY_ENTRIES}
-KINDS = ("coil", "paintings", "builtin", "multi", "multi-paintings")
+KINDS = ("coil", "paintings", "builtin", "multi", "multi-paintings", "museum")
 
 
 def family(entry: str) -> str:
@@ -81,6 +81,9 @@ def scenes_for(kind: str, out_dir: Path, *, data_dir: Path | None, seed: int,
     ``out_dir``; a folder built with other parameters is rebuilt."""
     from berenson.experiments.scenes import build_scenes
 
+    if kind == "museum":
+        return _museum_scenes_for(out_dir, seed=seed, test_per_object=test_per_object,
+                                  progress=progress)  # fmt: skip
     if kind.startswith("multi"):
         return _multi_scenes_for(kind, out_dir, data_dir=data_dir, seed=seed,
                                  test_per_object=test_per_object, progress=progress)  # fmt: skip
@@ -145,6 +148,26 @@ def _multi_scenes_for(kind: str, out_dir: Path, *, data_dir: Path | None, seed: 
     build_multi_scenes(target, kind=kind, source=source, n_objects=6, learn_per_object=10,
                        test_per_object=test_per_object, rng=seed, progress=progress,
                        overwrite=meta.exists())  # fmt: skip
+    return target
+
+
+def _museum_scenes_for(out_dir: Path, *, seed: int, test_per_object: int, progress: bool) -> Path:
+    """:func:`scenes_for` for the museum's rendered views (13 x ``test_per_object`` tests)."""
+    from berenson.experiments.scenes_museum import FORMAT_VERSION, build_museum_scenes
+
+    target = out_dir / f"scenes-museum-seed{seed}-t{test_per_object}"
+    meta = target / "scenes.json"
+    want = {"complete": True, "format_version": FORMAT_VERSION, "kind": "museum", "seed": seed,
+            "test_views": 13 * test_per_object}  # fmt: skip
+    if meta.exists():
+        try:
+            info = json.loads(meta.read_text())
+            if all(info.get(k) == v for k, v in want.items()):
+                return target
+        except (OSError, ValueError, TypeError):
+            pass
+    build_museum_scenes(target, test_views=13 * test_per_object, rng=seed, progress=progress,
+                        overwrite=meta.exists())  # fmt: skip
     return target
 
 
