@@ -133,10 +133,11 @@ def test_population_sweep(tmp_path: Path, capsys) -> None:
 def test_population_brain_options(tmp_path: Path, capsys) -> None:
     js = tmp_path / "b.json"
     args = ["population", *SMALL, "--no-checks", "--neurons", "900", "--view-source", "gradient",
-            "--same-order", "--json", str(js)]  # fmt: skip
+            "--saliency", "on-centre", "--same-order", "--json", str(js)]  # fmt: skip
     assert main(args) == 0
     res = json.loads(js.read_text())
     assert "n_max=900" in res["robot"] and "gradient" in res["robot"]
+    assert "on-centre" in res["robot"]
     assert res["params"]["shuffle_t1"] is False
     assert res["populations"]["P"]["deviation"] == 0.0  # same history, deterministic Brain
     assert main(["population", *SMALL, "--neurons", "0"]) == 2

@@ -47,6 +47,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                         "neuron learns the value, no prototype moves; see docs/population.md)")  # fmt: skip
     s.add_argument("--view-source", choices=("gray", "gradient"),
                    help="what the Brain's local views sample (default: the Brain's)")  # fmt: skip
+    s.add_argument("--saliency", choices=("off-centre", "on-centre"),
+                   help="the Brain's saliency filter (default off-centre, the seeds')")  # fmt: skip
     s.add_argument("--robot", metavar="MODULE:FACTORY",
                    help="another robot factory (called with labels=, rng=); default the Brain")  # fmt: skip
     r = p.add_argument_group("running")
@@ -124,10 +126,11 @@ def run(args: argparse.Namespace) -> int:
             options.append(("saw", replace(saw, when_full=args.when_full)))
         except ValueError as exc:
             raise BerensonError(f"bad --neurons: {exc}") from None
-        if args.view_source is not None:
+        if args.view_source is not None or args.saliency is not None:
             from berenson.vision.frontend import FrontEndParams
 
-            options.append(("frontend", FrontEndParams(view_source=args.view_source)))
+            fe = {"view_source": args.view_source, "saliency_filter": args.saliency}
+            options.append(("frontend", FrontEndParams(**{k: v for k, v in fe.items() if v})))
         spec = pop.RobotSpec(options=tuple(options))
     data = _study(args)
     out = Path(args.out) if args.out else None
