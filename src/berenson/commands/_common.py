@@ -62,9 +62,17 @@ seed_int = int_in(0)
 def add_model_options(
     p: argparse.ArgumentParser, *, default_model: str | None = "nm", seed: bool = True
 ) -> None:
-    """``--model``, ``--seed`` (when it changes something), ``--json``, ``--quiet``."""
-    p.add_argument("--model", choices=("nm", "om"), default=default_model,
-                   help="nm: normalisation + competition (default); om: the old model")  # fmt: skip
+    """``--model``, ``--readout``, ``--seed`` (when it changes something), ``--json``, ``--quiet``."""
+    from berenson.brain.where import MODELS, READOUTS
+
+    p.add_argument("--model", choices=MODELS, default=default_model,
+                   help="where the position comes from: nm (value modulation, normalisation, "
+                        "competition; default), npvi (no competition), pvi (value modulation "
+                        "only), pi = om (the seeds' old model: position integration, no value), "
+                        "om-valence (the first implementation's OM: PVI's overall winner)")  # fmt: skip
+    p.add_argument("--readout", choices=READOUTS, default=None,
+                   help="what (the seeds, default): label from the what channel, position in "
+                        "its row; where-winner: the field's overall (value, position) winner")  # fmt: skip
     if seed:
         p.add_argument(
             "--seed", type=seed_int, default=0, help="seed of the learning order (default 0)"
@@ -99,6 +107,9 @@ def add_brain_options(p: argparse.ArgumentParser) -> None:
                    help="learning rate of the conditioning (default 0.3)")  # fmt: skip
     g.add_argument("--field", choices=("separable", "joint"),
                    help="where channel: separable x then y (the seeds, default) or joint 2-D")  # fmt: skip
+    g.add_argument("--saliency", choices=("off-centre", "on-centre"),
+                   help="saliency filter on the gradient: off-centre (the seeds, default) or "
+                        "on-centre")  # fmt: skip
     g.add_argument("--when-full", choices=("redundant", "adapt", "replace", "associate", "freeze"),
                    help="what the full 500-neuron SAW does with a new view (default redundant)")  # fmt: skip
 
@@ -120,6 +131,12 @@ def brain_params(args: argparse.Namespace):
         if changes:
             where = WhereParams(**{**where.__dict__, **changes})
         kw = {"where": where, "model": args.model or "nm"}
+        if getattr(args, "readout", None) is not None:
+            kw["readout"] = args.readout
+        if getattr(args, "saliency", None) is not None:
+            from dataclasses import replace
+
+            kw["frontend"] = replace(base.frontend, saliency_filter=args.saliency)
         if getattr(args, "when_full", None) is not None:
             from dataclasses import replace
 
@@ -202,8 +219,11 @@ def print_summaries(summaries: list[dict], *, title: str) -> None:
     t.add_row(
         "well located of recognised", *[pct(s["well_located_of_recognised"]) for s in summaries]
     )
+    t.add_row("recognised (label right)", *[str(s["recognised"]) for s in summaries])
     t.add_row("position error mean", *[px(s["position_error_mean_px"]) for s in summaries])
     t.add_row("position error sd", *[px(s["position_error_sd_px"]) for s in summaries])
+    t.add_row("x error mean", *[px(s["position_error_x_mean_px"]) for s in summaries])
+    t.add_row("x error sd", *[px(s["position_error_x_sd_px"]) for s in summaries])
     t.add_row("test images / s", *[f"{s['test_images_per_s']:.0f}" for s in summaries])
     Console().print(t)
     objs = sorted(summaries[0]["per_object"])

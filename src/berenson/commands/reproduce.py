@@ -40,7 +40,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--test-per-object", type=int, default=100, help="test images per object (seeds: 100)"
     )
-    p.add_argument("--model", choices=("nm", "om"), default="nm", help=argparse.SUPPRESS)
+    p.add_argument("--model", choices=("pi", "pvi", "npvi", "nm", "om-valence", "om"), default="nm",
+                   help=argparse.SUPPRESS)  # fmt: skip
     p.add_argument("--quiet", action="store_true", help="no progress bars")
     add_brain_options(p)
 
@@ -55,6 +56,7 @@ def run(args: argparse.Namespace) -> int:
     from berenson.commands.scenes import parse_params
     from berenson.errors import BerensonError
     from berenson.experiments.reproduce import (
+        comparison_header,
         comparison_rows,
         family,
         run_recognition,
@@ -78,13 +80,14 @@ def run(args: argparse.Namespace) -> int:
                               seed=args.seed, test_per_object=args.test_per_object, params=params,
                               progress=not args.quiet, scene_params=scene_params)  # fmt: skip
     console = Console()
+    wide = Console(width=max(console.width, 190))  # eight columns: wrap no figure
     for res in results:
         t = Table(title=f"{args.entry}: {res.kind} scenes, seed {args.seed}")
-        for col in ("figure", "seeds", "OM", "NM"):
+        for col in comparison_header(res):
             t.add_column(col, justify="left" if col in ("figure", "seeds") else "right")
         for row in comparison_rows(res):
             t.add_row(*row)
-        console.print(t)
+        wide.print(t)
     write_report(results, out, entry=args.entry, params=params, scene_params=scene_params)
     console.print(f"report: {out / (args.entry + '.md')}, {out / (args.entry + '.json')}")
     return 0
@@ -136,7 +139,7 @@ def _run_population(args: argparse.Namespace) -> int:
 _RECOGNITION_ONLY = {"param": "--param", "test_per_object": "--test-per-object",
                      "labels": "--labels", "normalisation_a": "--normalisation-a",
                      "sigma": "--sigma", "eps1": "--eps1", "field": "--field",
-                     "when_full": "--when-full"}  # fmt: skip
+                     "when_full": "--when-full", "saliency": "--saliency"}  # fmt: skip
 
 
 def _no_recognition_options(args: argparse.Namespace, kind: str) -> None:
