@@ -23,6 +23,7 @@ from berenson._rng import RngLike, as_generator, child_generators
 from berenson.body.head import EXPRESSIONS, Head, HeadParams
 from berenson.body.robot import Pose
 from berenson.body.ssc32 import HeadOutput
+from berenson.experiments.observers import ObserverParams
 from berenson.motor.controller import HabituationParams, MotorController, MotorParams
 
 LABELS = ("positive", "negative", "neutral", "surprise")
@@ -43,10 +44,14 @@ class VisitParams:
     snapshots : camera snapshots kept for the report.
     neutral_views : views with no artwork (walls, floor, benches) the operator teaches as
         neutral (MODEL section 3: "the operator can speed the neutral association up").
-    habituation : stop in front of liked artworks for a while (the seeds' future work).
+    habituation : stop in front of liked artworks for a while (the seeds' future work; on by
+        default since issue 13: it helps the robot move on through the museum).
+    observers : the simulated visitors who watch the visit (readability, RO-MAN Table V).
+    brain_model : the brain's read-out, ``"nm"`` (normalisation + competition, the seeds'
+        new model) or ``"om"`` (old model).
     """
 
-    visit_s: float = 180.0
+    visit_s: float = 360.0
     vision_hz: float = 15.0
     teach_distances_m: tuple[float, ...] = (1.5, 2.25, 3.0)
     teach_offsets_m: tuple[float, ...] = (-0.4, 0.0, 0.4)
@@ -57,9 +62,13 @@ class VisitParams:
     neutral_views: int = 16
     motor: MotorParams = dc_field(default_factory=MotorParams)
     head: HeadParams = dc_field(default_factory=HeadParams)
-    habituation: bool = False
+    habituation: bool = True
+    observers: ObserverParams = dc_field(default_factory=ObserverParams)
+    brain_model: str = "nm"
 
     def __post_init__(self) -> None:
+        if self.brain_model not in ("nm", "om"):
+            raise ValueError("brain_model must be 'nm' or 'om'")
         for name in ("visit_s", "vision_hz", "near_m", "sample_hz"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v > 0):
@@ -185,6 +194,21 @@ def learned_values(brain: Any, museum: Any, rng: RngLike = None) -> dict[str, st
     return out
 
 
+#: What the approach ratio means, printed beside it.
+APPROACH_RATIO_DEFINITION = (
+    "(seconds within {near_m:g} m facing liked artworks + 1) / (the same for disliked + 1): "
+    "1.0 = no preference shown, 2 = twice as long at liked ones, below 1 = drawn to disliked ones"
+)
+
+
+def rooms_reached(museum: Any, xy_m: np.ndarray) -> list[str]:
+    """Names of the rooms the path ``(T, 2)`` entered, in the museum's order."""
+    from berenson.world.geometry import points_in_polygon
+
+    xy = np.asarray(xy_m, dtype=float).reshape(-1, 2)
+    return [r.name for r in museum.rooms if len(xy) and points_in_polygon(xy, r.polygon).any()]
+
+
 # --------------------------------------------------------------------------------- geometry
 
 
@@ -231,7 +255,7 @@ def run_visit(
     from berenson.world.sim import SimRobot
 
     t_wall = time.perf_counter()
-    g_museum, g_judge, g_teach, g_robot, g_motor, g_learned = child_generators(rng, 6)
+    g_museum, g_judge, g_teach, g_robot, g_motor, g_learned, g_obs = child_generators(rng, 7)
     if museum is None:
         museum = default_museum()
     if not museum.artworks:
@@ -240,7 +264,7 @@ def run_visit(
         raise BerensonError("the museum has no artworks to teach", path=museum.source or None)
     if judgements is None:
         judgements = teaching_judgements(museum, g_judge)
-    brain = Brain(BrainParams(model="nm"), labels=LABELS)
+    brain = Brain(BrainParams(model=params.brain_model), labels=LABELS)  # type: ignore[arg-type]
     n_views = teach(brain, museum, judgements, params, g_teach)
     learned = learned_values(brain, museum, g_learned)
     t_teach = time.perf_counter() - t_wall
@@ -276,6 +300,8 @@ def run_visit(
             "heading_rad",
             "activity",
             "habituating",
+            "x_m",
+            "y_m",
         )
     }
     near_s = {a.id: 0.0 for a in museum.artworks}
@@ -302,7 +328,8 @@ def run_visit(
                 # recognised view (feeling share 1) must not pull as hard as a whole artwork.
                 labels_k = np.asarray(ans.point_labels)
                 strength = float(np.mean(labels_k == ans.label_index)) if labels_k.size else 0.0
-                ctrl.observe(heading, ans.position[0], ans.label, strength, dtv)
+                other = _other_object_px(brain, ans) if ans.label == "negative" else None
+                ctrl.observe(heading, ans.position[0], ans.label, strength, dtv, other_px=other)
             else:
                 ctrl.appreciation.decay(dtv)
             seen = ans.label is not None
@@ -333,6 +360,8 @@ def run_visit(
                 else res.activity
             )
             tl["habituating"].append(res.habituating)
+            tl["x_m"].append(robot.pose.x_m)
+            tl["y_m"].append(robot.pose.y_m)
             next_m += dt_m
         if next_s <= t + eps:
             facing = _facing_near(museum, robot.pose, params.near_m)
@@ -373,8 +402,28 @@ def run_visit(
     disliked_l = sum(near_s[a] for a, v in learned.items() if v == "negative")
     traj = robot.trajectory
     distance = float(np.hypot(*np.diff(traj[:, :2], axis=0).T).sum()) if len(traj) > 1 else 0.0
+    neutral = sum(near_s[a] for a, v in learned.items() if v not in ("positive", "negative"))
+    rooms = [r.name for r in museum.rooms]
+    tl_xy = np.stack([np.asarray(tl["x_m"]), np.asarray(tl["y_m"])], axis=1)
+    reached = rooms_reached(museum, tl_xy)
+    timeline = {
+        k: (np.array(v) if k != "activity" else np.array(v, dtype=np.float32))
+        for k, v in tl.items()
+    }
+    from berenson.experiments.observers import observe
+
+    watchers = observe(museum, judgements, t_s=timeline["t_s"], xy_m=tl_xy,
+                       theta_rad=timeline["heading_rad"], expression=timeline["expression"],
+                       params=params.observers, rng=g_obs)  # fmt: skip
     summary: dict[str, Any] = {
         "approach_ratio": (liked + 1.0) / (disliked + 1.0),
+        "approach_ratio_definition": APPROACH_RATIO_DEFINITION.format(near_m=params.near_m),
+        "rooms": rooms,
+        "rooms_reached": reached,
+        "rooms_reached_share": len(reached) / len(rooms) if rooms else None,
+        "time_near_neutral_s": neutral,
+        "readability": watchers.summary([a.id for a in museum.artworks]),
+        "brain_model": params.brain_model,
         "time_near_liked_s": liked,
         "time_near_disliked_s": disliked,
         "expression_agreement": agree / fill_frames if fill_frames else None,
@@ -418,11 +467,20 @@ def run_visit(
         "visit_cpu_s": visit_cpu,
         "realtime_factor_cpu": params.visit_s / max(visit_cpu, 1e-9),
     }
-    timeline = {
-        k: (np.array(v) if k != "activity" else np.array(v, dtype=np.float32))
-        for k, v in tl.items()
-    }
     return VisitResult(summary, judgements, learned, traj, timeline, snapshots, museum)
+
+
+def _other_object_px(brain: Any, ans: Any) -> float | None:
+    """Column of the best other object in view when the winner is negative: the strongest
+    positive place of the competition field, else the strongest neutral one (None if none)."""
+    comp = np.asarray(ans.competition)
+    for value in ("positive", "neutral"):
+        if value not in LABELS:
+            continue
+        row = comp[LABELS.index(value)]
+        if row.size and float(row.max()) > 0:
+            return float(brain.code_x.to_px(int(np.argmax(row))))
+    return None
 
 
 def _snapshot(t: float, img: np.ndarray, ans: Any, head: Head, robot: Any) -> dict[str, Any]:
@@ -454,10 +512,19 @@ def _behaviours_off(motor: MotorParams) -> list[str]:
 
 #: Per-seed columns of :func:`summarise_visits` (CSV order).
 SEED_COLUMNS = (
-    "seed", "approach_ratio", "time_near_liked_s", "time_near_disliked_s",
-    "expression_agreement", "agreement_frames", "collisions", "distance_m",
-    "learned_agrees_with_taught", "realtime_factor_cpu",
+    "seed", "rooms_reached_share", "approach_ratio", "time_near_liked_s", "time_near_disliked_s",
+    "time_near_neutral_s", "expression_agreement", "agreement_frames", "collisions",
+    "distance_m", "observations", "observations_right", "learned_agrees_with_taught",
+    "realtime_factor_cpu",
 )  # fmt: skip
+
+
+def _seed_value(d: dict[str, Any], k: str) -> Any:
+    if k == "observations":
+        return d["readability"]["observations"]
+    if k == "observations_right":
+        return d["readability"]["right"]
+    return d[k]
 
 
 def summarise_visits(summaries: Sequence[dict[str, Any]], seeds: Sequence[int]) -> dict[str, Any]:
@@ -472,7 +539,7 @@ def summarise_visits(summaries: Sequence[dict[str, Any]], seeds: Sequence[int]) 
     if len(summaries) != len(seeds) or not summaries:
         raise ValueError("one summary per seed, at least one")
     rows = [
-        {"seed": int(s), **{k: d[k] for k in SEED_COLUMNS[1:]}}
+        {"seed": int(s), **{k: _seed_value(d, k) for k in SEED_COLUMNS[1:]}}
         for s, d in zip(seeds, summaries, strict=True)
     ]
     frames = sum(int(d["agreement_frames"]) for d in summaries)
@@ -486,8 +553,20 @@ def summarise_visits(summaries: Sequence[dict[str, Any]], seeds: Sequence[int]) 
         for d in summaries
     )
     agreeing_n = round(agreeing)
+    from berenson.experiments.observers import pool_table5
+
+    obs = sum(d["readability"]["observations"] for d in summaries)
+    obs_right = sum(d["readability"]["right"] for d in summaries)
+    shares = [d["rooms_reached_share"] for d in summaries if d["rooms_reached_share"] is not None]
     return {
         "seeds": [int(s) for s in seeds],
+        "visits_reaching_every_room": int(sum(s_ == 1.0 for s_ in shares)),
+        "rooms_reached_share_mean": float(np.mean(shares)) if shares else None,
+        "table5": pool_table5([d["readability"]["table5"] for d in summaries]),
+        "observations": obs,
+        "observations_right": obs_right,
+        "readability_rate": obs_right / obs if obs else None,
+        "approach_ratio_definition": summaries[0].get("approach_ratio_definition", ""),
         "per_seed": rows,
         "approach_ratio_pooled": (liked + 1.0) / (disliked + 1.0),
         "approach_ratio_median": float(np.median(ratios)),

@@ -50,6 +50,9 @@ class BehaviourParams:
     obstacle_gain, obstacle_sigma_deg : repulsion at an obstacle's heading, times its activity.
     obstacle_range_m, obstacle_stop_m : activity is 0 beyond range, 1 at the stop distance.
     joystick_gain : amplitude at the joystick heading.
+    other_object_gain : after a negative winner, attraction toward the best other object in
+        view (a positive one, else a neutral one; the seeds: "heads in the direction of any
+        other object"), times the winner's strength; 0 turns it off (before issue 13).
     """
 
     input_sigma_deg: float = 15.0
@@ -67,6 +70,7 @@ class BehaviourParams:
     obstacle_range_m: float = 1.0
     obstacle_stop_m: float = 0.15
     joystick_gain: float = 1.0
+    other_object_gain: float = 1.0
 
     def __post_init__(self) -> None:
         for name in (
@@ -75,7 +79,7 @@ class BehaviourParams:
         ):  # fmt: skip
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name} must be > 0")
-        for name in ("appreciation_gain", "appreciation_max", "route_gain", "exploration_gain", "obstacle_gain", "joystick_gain", "exploration_sd_deg", "obstacle_stop_m"):  # fmt: skip
+        for name in ("appreciation_gain", "appreciation_max", "route_gain", "exploration_gain", "obstacle_gain", "joystick_gain", "exploration_sd_deg", "obstacle_stop_m", "other_object_gain"):  # fmt: skip
             if getattr(self, name) < 0:
                 raise ValueError(f"{name} must be >= 0")
         if self.obstacle_stop_m >= self.obstacle_range_m:
@@ -106,9 +110,20 @@ class Appreciation:
         self.trace = np.zeros(n_neurons)
 
     def observe(
-        self, heading_rad: float, x_px: float, label: str, strength: float, dt_s: float
+        self,
+        heading_rad: float,
+        x_px: float,
+        label: str,
+        strength: float,
+        dt_s: float,
+        *,
+        other_px: float | None = None,
     ) -> None:
-        """Add one vision answer: winner column ``x_px`` seen at compass ``heading_rad``."""
+        """Add one vision answer: winner column ``x_px`` seen at compass ``heading_rad``.
+
+        ``other_px``: with a negative winner, the column of the best other object in view
+        (positive, else neutral), which then attracts with ``other_object_gain``.
+        """
         p = self.params
         target = wrap_rad(heading_rad + camera_angle_rad(x_px))
         s = min(min(max(float(strength), 0.0), 1.0) * p.appreciation_gain, p.appreciation_max)
@@ -116,6 +131,10 @@ class Appreciation:
             new = bump(target, s, p.input_sigma_deg, self.n)
         elif label == "negative":
             new = -bump(target, s, p.repulsion_sigma_deg, self.n)
+            if other_px is not None and p.other_object_gain > 0:
+                other = wrap_rad(heading_rad + camera_angle_rad(other_px))
+                gain = min(s * p.other_object_gain, p.appreciation_max)
+                new += bump(other, gain, p.input_sigma_deg, self.n)
         else:
             new = np.zeros(self.n)
         k = 1.0 - math.exp(-dt_s / p.appreciation_trace_tau_s)
@@ -147,11 +166,29 @@ class RouteFollower:
         self.params = params
         self.n = n_neurons
         self.index = 0
+        self._started = False
 
     def target_heading(self, x_m: float, y_m: float) -> float | None:
-        """World heading to the current waypoint (advancing, cyclically, when it is reached)."""
+        """World heading to the current waypoint (advancing, cyclically, when it is reached).
+
+        The first call starts at the nearest waypoint; a waypoint is also passed when the
+        robot stands on the leg after it, within ``waypoint_radius_m`` of that segment (other
+        behaviours took it along the way, so going back would undo the tour).
+        """
         if len(self.waypoints) == 0:
             return None
+        w = self.waypoints
+        if not self._started:
+            self._started = True
+            self.index = int(np.argmin(np.hypot(w[:, 0] - x_m, w[:, 1] - y_m)))
+        if len(w) > 1:
+            a, b = w[self.index], w[(self.index + 1) % len(w)]
+            ab = b - a
+            t = float(np.dot([x_m - a[0], y_m - a[1]], ab) / max(float(np.dot(ab, ab)), 1e-12))
+            if 0.0 < t <= 1.0:
+                off = math.hypot(a[0] + t * ab[0] - x_m, a[1] + t * ab[1] - y_m)
+                if off <= self.params.waypoint_radius_m:
+                    self.index = (self.index + 1) % len(w)
         for _ in range(len(self.waypoints)):
             wx, wy = self.waypoints[self.index]
             if math.hypot(wx - x_m, wy - y_m) > self.params.waypoint_radius_m:
@@ -334,15 +371,25 @@ class SwitchParams:
     Option: an appreciation phase is prolonged (up to ``appreciation_hold_max_s``; default
     equal to ``appreciation_s``, i.e. off) while a liked artwork is pulling. Measured: it
     also prolongs the pull of misrecognised views and lowered the face agreement.
+
+    ``route_s`` was 15 s before issue 13: the robot then did not leave the first room of the
+    default museum in 6 minutes.
+
+    ``appreciation_idle_s``: an appreciation phase in which no liked artwork has pulled for
+    this long ends early and the route takes over (the robot moves on when nothing in view
+    pleases it; issue 13). At ``appreciation_s`` or more it is off (before issue 13).
     """
 
     appreciation_s: float = 25.0
-    route_s: float = 15.0
+    route_s: float = 30.0
     appreciation_hold_max_s: float = 25.0
+    appreciation_idle_s: float = 8.0
 
     def __post_init__(self) -> None:
         if self.appreciation_hold_max_s < self.appreciation_s:
             raise ValueError("appreciation_hold_max_s must be >= appreciation_s")
+        if not self.appreciation_idle_s > 0:
+            raise ValueError("appreciation_idle_s must be > 0")
         for name in ("appreciation_s", "route_s"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name} must be > 0")
@@ -359,18 +406,23 @@ class BehaviourSwitch:
         self.params = params
         self.phase = "appreciation"
         self.elapsed_s = 0.0
+        self.idle_s = 0.0
 
-    def step(self, dt_s: float, *, hold: bool = False) -> str:
-        """Advance the timer; return the current phase (``hold``: a liked artwork is pulling)."""
+    def step(self, dt_s: float, *, hold: bool = False, seen: bool = True) -> str:
+        """Advance the timer; return the current phase (``hold``: a liked artwork is pulling;
+        ``seen``: a liked artwork is in the appreciation input now)."""
         self.elapsed_s += dt_s
         p = self.params
+        self.idle_s = 0.0 if seen else self.idle_s + dt_s
         if self.phase == "appreciation":
             limit = p.appreciation_hold_max_s if hold else p.appreciation_s
+            done = self.elapsed_s >= limit or self.idle_s >= p.appreciation_idle_s
         else:
-            limit = p.route_s
-        if self.elapsed_s >= limit:
+            done = self.elapsed_s >= p.route_s
+        if done:
             self.phase = "route" if self.phase == "appreciation" else "appreciation"
             self.elapsed_s = 0.0
+            self.idle_s = 0.0
         return self.phase
 
     def weights(self) -> tuple[float, float]:

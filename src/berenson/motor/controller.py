@@ -37,7 +37,8 @@ from berenson.neural import field as nf
 
 @dataclass(frozen=True)
 class HabituationParams:
-    """Stop in front of a liked artwork (off by default: the seeds' robot did not stop).
+    """Stop in front of a liked artwork (the seeds' future work; the visit switches it on by
+    default, ``VisitParams.habituation``).
 
     Attributes
     ----------
@@ -66,7 +67,13 @@ class HabituationParams:
 
 @dataclass(frozen=True)
 class MotorParams:
-    """Everything the motor loop needs; ``dt_s`` = 0.1 s is the seeds' 10 Hz motor rate."""
+    """Everything the motor loop needs; ``dt_s`` = 0.1 s is the seeds' 10 Hz motor rate.
+
+    ``explore_in_route_phase``: random exploration also during the route phase (before issue
+    13 it was; then its bump competed with the route's and the field's hysteresis often kept
+    the robot on the random heading, so it never left the first room). By default the route
+    phase follows the route alone, and exploration is the appreciation phase's default.
+    """
 
     field: nf.FieldParams = dc_field(default_factory=nf.FieldParams)
     readout: ReadoutParams = dc_field(default_factory=ReadoutParams)
@@ -77,6 +84,7 @@ class MotorParams:
     use_exploration: bool = True
     use_route: bool = True
     explore_off_attraction: float = 0.8
+    explore_in_route_phase: bool = False
 
     def __post_init__(self) -> None:
         if not self.dt_s > 0:
@@ -122,10 +130,18 @@ class MotorController:
         self.stops = 0
 
     def observe(
-        self, heading_rad: float, x_px: float, label: str, strength: float, dt_s: float
+        self,
+        heading_rad: float,
+        x_px: float,
+        label: str,
+        strength: float,
+        dt_s: float,
+        *,
+        other_px: float | None = None,
     ) -> None:
-        """Feed one vision answer (winner column, value, strength) to appreciation."""
-        self.appreciation.observe(heading_rad, x_px, label, strength, dt_s)
+        """Feed one vision answer (winner column, value, strength) to appreciation
+        (``other_px``: the best other object in view after a negative winner)."""
+        self.appreciation.observe(heading_rad, x_px, label, strength, dt_s, other_px=other_px)
 
     def step(
         self,
@@ -140,7 +156,9 @@ class MotorController:
         p = self.params
         dt = p.dt_s
         phase = self.switch.step(
-            dt, hold=self.appreciation.attraction > 0.5 * p.explore_off_attraction
+            dt,
+            hold=self.appreciation.attraction > 0.5 * p.explore_off_attraction,
+            seen=self.appreciation.attraction > 0.1,
         )
         w_app, w_route = self.switch.weights()
         hab = p.habituation
@@ -155,7 +173,7 @@ class MotorController:
             inputs += w_app * self.appreciation.input()
             if p.use_route and w_route > 0:
                 inputs += w_route * self.route.input(x_m, y_m)
-            if p.use_exploration:
+            if p.use_exploration and (w_route == 0 or p.explore_in_route_phase or not p.use_route):
                 self._steer_exploration(heading_rad)
                 explore = self.exploration.input(
                     heading_rad, dt, angles_rel_rad=angles, activity=act
@@ -167,6 +185,9 @@ class MotorController:
                 pull = w_app * self.appreciation.attraction / p.explore_off_attraction
                 gate = 1.0 - min(1.0, max(0.0, 2.0 * pull - 1.0))
                 inputs += gate * explore
+            elif p.use_exploration:
+                # resume from the heading the route left the robot on, not an old random one
+                self.exploration.heading_rad = None
         nf.step(self.field, inputs, dt, p.field)
         activity = nf.output(self.field.u, p.field)
         w = rotation_speed(activity, heading_rad, p.readout)
