@@ -58,7 +58,7 @@ def test_demo_repeat_pools_the_seeds(tmp_path, capsys) -> None:
         row = agg["per_seed"][k - 4]
         assert row["seed"] == k and row["approach_ratio"] == one["approach_ratio"]
     lines = (out / "seeds.csv").read_text().splitlines()
-    assert lines[0].startswith("seed,approach_ratio") and len(lines) == 3
+    assert lines[0].startswith("seed,rooms_reached_share,approach_ratio") and len(lines) == 3
     assert (out / "seeds.html").exists() and (out / "seeds.png").exists()
 
 

@@ -181,14 +181,31 @@ def test_disliked_artwork_is_turned_from(museum) -> None:
 def test_summarise_visits_pools_frames_and_seconds() -> None:
     from berenson.experiments.visit import SEED_COLUMNS, summarise_visits
 
-    base = {k: 0 for k in SEED_COLUMNS[1:]}
+    def readability(few_right: int, few_obs: int, often_right: int, often_obs: int) -> dict:
+        def row(r: int, o: int) -> dict:
+            return {"objects": 1 if o else 0, "right": r, "observations": o,
+                    "rate": r / o if o else None}  # fmt: skip
+
+        return {"observations": few_obs + often_obs, "right": few_right + often_right,
+                "table5": {"few": row(few_right, few_obs), "often": row(often_right, often_obs)}}  # fmt: skip
+
+    base = {k: 0 for k in SEED_COLUMNS[1:]} | {"rooms_reached_share": 1.0}
     a = {**base, "approach_ratio": 11.0, "time_near_liked_s": 10.0, "time_near_disliked_s": 0.0,
          "expression_agreement": 0.9, "agreement_frames": 100, "collisions": 0, "distance_m": 5.0}  # fmt: skip
     b = {**base, "approach_ratio": 1.0, "time_near_liked_s": 0.0, "time_near_disliked_s": 0.0,
          "expression_agreement": 0.0, "agreement_frames": 10, "collisions": 1, "distance_m": 2.0}  # fmt: skip
     c = {**base, "approach_ratio": 0.5, "time_near_liked_s": 1.0, "time_near_disliked_s": 3.0,
          "expression_agreement": None, "agreement_frames": 0, "collisions": 0, "distance_m": 1.0}  # fmt: skip
+    a["readability"], b["readability"] = readability(1, 2, 5, 6), readability(0, 1, 3, 3)
+    c["readability"], c["rooms_reached_share"] = readability(0, 0, 0, 0), 1 / 3
     agg = summarise_visits([a, b, c], [7, 8, 9])
+    assert agg["visits_reaching_every_room"] == 2
+    assert agg["observations"] == 12 and agg["observations_right"] == 9
+    few, often = agg["table5"]["few"], agg["table5"]["often"]
+    assert (few["objects"], few["right"], few["observations"]) == (2, 1, 3)
+    assert few["rate"] == pytest.approx(1 / 3) and few["visits"] == 2
+    assert few["rate_mean"] == pytest.approx(0.25) and few["rate_min"] == 0.0
+    assert often["rate"] == pytest.approx(8 / 9) and often["rate_max"] == 1.0
     assert agg["expression_agreement_pooled"] == pytest.approx(90 / 110)
     assert agg["agreement_frames"] == 110
     assert agg["approach_ratio_pooled"] == pytest.approx((11.0 + 1) / (3.0 + 1))

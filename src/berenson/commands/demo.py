@@ -15,7 +15,8 @@ HELP = "teach Berenson, let it visit the simulated museum alone, and write an HT
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
-        "--minutes", type=float, default=3.0, help="simulated minutes of visit (default 3)"
+        "--minutes", type=float, default=6.0,
+        help="simulated minutes of visit (default 6: the robot tours the three rooms)"
     )
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.add_argument(
@@ -25,7 +26,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--out", metavar="DIR", default="out/demo", help="report folder (default out/demo)"
     )
     p.add_argument(
-        "--habituation", action="store_true", help="stop in front of liked artworks for a while"
+        "--habituation", action=argparse.BooleanOptionalAction, default=True,
+        help="stop in front of liked artworks for a while (default on; --no-habituation: off)",
+    )
+    p.add_argument(
+        "--model", choices=("nm", "om"), default="nm",
+        help="the brain's read-out: nm (normalisation + competition, default) or om (old model)",
     )
     p.add_argument(
         "--show-doubt", action="store_true",
@@ -54,6 +60,7 @@ def run(args: argparse.Namespace) -> int:
 
     from berenson.experiments.visit import VisitParams, run_visit, summarise_visits
     from berenson.experiments.visit_report import write_report, write_seeds_report
+    from berenson.experiments.visit_text import pooled_lines, seed_line
 
     if not (math.isfinite(args.minutes) and 0 < args.minutes <= 600):
         raise BerensonError(f"must be in (0, 600], got {args.minutes:g}", path="--minutes")
@@ -70,6 +77,7 @@ def run(args: argparse.Namespace) -> int:
     params = VisitParams(
         visit_s=args.minutes * 60.0, vision_hz=args.vision_hz, habituation=args.habituation,
         motor=_motor_params(args.without), head=HeadParams(show_doubt=args.show_doubt),
+        brain_model=args.model,
     )  # fmt: skip
 
     def warn(msg: str) -> None:
@@ -90,19 +98,11 @@ def run(args: argparse.Namespace) -> int:
             if len(seeds) == 1:
                 _print_visit(result, files)
             else:
-                s = result.summary
-                agree = s["expression_agreement"]
-                print(f"seed {seed}: approach ratio {s['approach_ratio']:.2f} (liked {s['time_near_liked_s']:.0f} s, "
-                      f"disliked {s['time_near_disliked_s']:.0f} s), face {'n/a' if agree is None else f'{100 * agree:.0f} %'} "
-                      f"of {s['agreement_frames']} frames, {s['collisions']} collisions")  # fmt: skip
+                print(seed_line(seed, result.summary), flush=True)
     if len(seeds) > 1:
         agg = summarise_visits(summaries, seeds)
         files = write_seeds_report(agg, args.out)
-        pooled = agg["expression_agreement_pooled"]
-        print(f"{len(seeds)} visits: approach ratio pooled {agg['approach_ratio_pooled']:.2f}, median "
-              f"{agg['approach_ratio_median']:.2f}, above 1 in {agg['seeds_with_approach_ratio_above_1']} of {len(seeds)}; "
-              f"face agreed in {'n/a' if pooled is None else f'{100 * pooled:.1f} %'} of {agg['agreement_frames']} frames; "
-              f"{agg['collisions']} collisions")  # fmt: skip
+        print("\n".join(pooled_lines(agg, summaries)))
         if params.head.show_doubt:
             print(_doubt_line(agg["doubt_frames"], agg["expression_agreement_doubtful_pooled"],
                               agg["expression_agreement_clear_pooled"], digits=1))  # fmt: skip
@@ -140,23 +140,10 @@ def _progress(console, quiet: bool, total_s: float) -> Iterator[Callable[[float]
 
 
 def _print_visit(result, files: dict) -> None:
+    from berenson.experiments.visit_text import visit_lines
+
     s = result.summary
-    agree = s["expression_agreement"]
-    print(f"Berenson learned {s['taught_views']} views of {len(result.taught)} artworks "
-          f"({sum(v == 'positive' for v in result.taught.values())} liked, "
-          f"{sum(v == 'negative' for v in result.taught.values())} disliked), then visited for {s['visit_s']:.0f} s.")  # fmt: skip
-    print(f"  walked {s['distance_m']:.1f} m, {s['collisions']} collisions; near liked artworks "
-          f"{s['time_near_liked_s']:.0f} s, near disliked {s['time_near_disliked_s']:.0f} s "
-          f"(approach ratio {s['approach_ratio']:.2f})")  # fmt: skip
-    print(f"  face agreed with the taught value in "
-          f"{'n/a' if agree is None else f'{100 * agree:.0f} %'} of {s['agreement_frames']} frames filled by an artwork; "
-          f"head: {s['head']}")  # fmt: skip
-    learned = s["expression_agreement_learned"]
-    print(
-        f"  against what it learned ({100 * s['learned_agrees_with_taught']:.0f} % of artworks learned as taught): "
-        f"face {'n/a' if learned is None else f'{100 * learned:.0f} %'}, "
-        f"approach ratio {s['approach_ratio_learned']:.2f}"
-    )
+    print("\n".join(visit_lines(result)))
     if s.get("show_doubt"):
         print(_doubt_line(s["doubt_frames"], s["expression_agreement_doubtful"],
                           s["expression_agreement_clear"], digits=0))  # fmt: skip

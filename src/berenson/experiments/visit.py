@@ -520,11 +520,12 @@ SEED_COLUMNS = (
 
 
 def _seed_value(d: dict[str, Any], k: str) -> Any:
+    """A per-seed column (None for the figures a summary lacks: older or hand-made ones)."""
     if k == "observations":
-        return d["readability"]["observations"]
+        return d["readability"]["observations"] if "readability" in d else None
     if k == "observations_right":
-        return d["readability"]["right"]
-    return d[k]
+        return d["readability"]["right"] if "readability" in d else None
+    return d.get(k)
 
 
 def summarise_visits(summaries: Sequence[dict[str, Any]], seeds: Sequence[int]) -> dict[str, Any]:
@@ -555,14 +556,15 @@ def summarise_visits(summaries: Sequence[dict[str, Any]], seeds: Sequence[int]) 
     agreeing_n = round(agreeing)
     from berenson.experiments.observers import pool_table5
 
-    obs = sum(d["readability"]["observations"] for d in summaries)
-    obs_right = sum(d["readability"]["right"] for d in summaries)
-    shares = [d["rooms_reached_share"] for d in summaries if d["rooms_reached_share"] is not None]
+    watched = [d["readability"] for d in summaries if "readability" in d]
+    obs = sum(r["observations"] for r in watched)
+    obs_right = sum(r["right"] for r in watched)
+    shares = [d["rooms_reached_share"] for d in summaries if d.get("rooms_reached_share") is not None]
     return {
         "seeds": [int(s) for s in seeds],
         "visits_reaching_every_room": int(sum(s_ == 1.0 for s_ in shares)),
         "rooms_reached_share_mean": float(np.mean(shares)) if shares else None,
-        "table5": pool_table5([d["readability"]["table5"] for d in summaries]),
+        "table5": pool_table5([r["table5"] for r in watched]),
         "observations": obs,
         "observations_right": obs_right,
         "readability_rate": obs_right / obs if obs else None,
