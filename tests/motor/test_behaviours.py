@@ -161,3 +161,26 @@ def test_obstacle_input_is_the_max_of_shifted_gaussians() -> None:
     keep = act > 0
     ref = act[keep, None] * table[(np.arange(n)[None, :] - idx[keep, None]) % n]
     np.testing.assert_array_equal(got, -BP.obstacle_gain * ref.max(axis=0))
+
+
+def test_after_a_negative_winner_the_other_object_attracts() -> None:
+    app = bh.Appreciation(BP, N)
+    for _ in range(20):  # disliked on the right (-30 deg), a neutral object on the left (+30)
+        app.observe(0.0, 320.0, "negative", 1.0, 1 / 15, other_px=0.0)
+    inp = app.input()
+    ang = np.degrees(nf.angles_rad(N))
+    assert abs(ang[np.argmax(inp)] - 30) <= 3 and inp.max() > 0.5  # the repulsion nudges it
+    assert abs(ang[np.argmin(inp)] + 30) <= 5 and inp.min() < 0
+    off = bh.Appreciation(bh.BehaviourParams(other_object_gain=0.0), N)
+    off.observe(0.0, 320.0, "negative", 1.0, 1 / 15, other_px=0.0)
+    assert off.input().max() <= 0  # the behaviour before issue 13
+
+
+def test_switch_moves_on_when_nothing_liked_is_seen() -> None:
+    sw = bh.BehaviourSwitch(bh.SwitchParams(appreciation_s=10.0, appreciation_idle_s=2.0))
+    seen = [sw.step(0.1, seen=True) for _ in range(50)]
+    assert all(p == "appreciation" for p in seen)  # 5 s with something liked in view
+    idle = [sw.step(0.1, seen=False) for _ in range(21)]
+    assert idle[18] == "appreciation" and idle[-1] == "route"  # 2 s without: the route
+    with pytest.raises(ValueError, match="appreciation_idle_s"):
+        bh.SwitchParams(appreciation_idle_s=0.0)

@@ -38,7 +38,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--test-per-object", type=int, default=100, help="test images per object (seeds: 100)"
     )
-    p.add_argument("--model", choices=("nm", "om"), default="nm", help=argparse.SUPPRESS)
+    p.add_argument("--model", choices=("nm", "om"), default="nm",
+                   help="readability: the brain's read-out of the visits (default nm)")  # fmt: skip
+    p.add_argument("--visits", type=int, default=8, metavar="N",
+                   help="readability: visits, seeds SEED..SEED+N-1 (default 8)")  # fmt: skip
+    p.add_argument("--minutes", type=float, default=None,
+                   help="readability: simulated minutes per visit (default: the demo's, 6)")  # fmt: skip
     p.add_argument("--quiet", action="store_true", help="no progress bars")
     add_brain_options(p)
 
@@ -66,6 +71,8 @@ def run(args: argparse.Namespace) -> int:
         return _run_population(args)
     if kind == "survey":
         return _run_survey(args)
+    if kind == "readability":
+        return _run_readability(args)
     if args.test_per_object < 1:
         raise BerensonError("--test-per-object must be >= 1")
     kinds = tuple(dict.fromkeys(args.kind or ("coil", "paintings")))
@@ -150,6 +157,12 @@ def _no_recognition_options(args: argparse.Namespace, kind: str) -> None:
             )
     if kind == "survey" and (args.kind or args.data or args.workers != 1 or args.seed != 0):
         raise BerensonError("the survey entry takes only --out (it analyses the seed's answers)")
+    if kind == "readability" and (args.kind or args.data or args.workers != 1):
+        raise BerensonError(
+            "the readability entry takes --seed, --visits, --minutes, --model and --out"
+        )
+    if kind != "readability" and (args.visits != 8 or args.minutes is not None):
+        raise BerensonError("--visits and --minutes are options of the readability entry")
 
 
 def _short(column: str) -> str:
@@ -168,4 +181,44 @@ def _run_survey(args: argparse.Namespace) -> int:
     _, md = run_survey_entry(args.entry, out)
     print(md, end="")
     print(f"report: {out / (args.entry + '.md')}, {out / (args.entry + '.json')}")
+    return 0
+
+
+def _run_readability(args: argparse.Namespace) -> int:
+    import math
+    from pathlib import Path
+
+    from rich.console import Console
+    from rich.table import Table
+
+    from berenson.errors import BerensonError
+    from berenson.experiments.readability import TABLE5_HEADER, run_table5, table5_rows, write_table5
+    from berenson.experiments.reproduce import ENTRIES
+    from berenson.experiments.visit import VisitParams
+
+    if not 1 <= args.visits <= 1000:
+        raise BerensonError(f"must be in [1, 1000], got {args.visits}", path="--visits")
+    params = VisitParams(brain_model=args.model)
+    if args.minutes is not None:
+        if not (math.isfinite(args.minutes) and 0 < args.minutes <= 600):
+            raise BerensonError(f"must be in (0, 600], got {args.minutes:g}", path="--minutes")
+        params = VisitParams(visit_s=args.minutes * 60.0, brain_model=args.model)
+    console = Console()
+    err = Console(stderr=True)
+    seeds = [args.seed + k for k in range(args.visits)]
+
+    def progress(done: int, total: int) -> None:
+        if not args.quiet:
+            err.print(f"visit {done} of {total} done")
+
+    result = run_table5(params, seeds, progress=progress)
+    t = Table(title=f"{args.entry}: {args.visits} visits of {params.visit_s:.0f} s, simulated visitors")
+    for col in TABLE5_HEADER:
+        t.add_column(col, justify="left" if col == "objects" else "right")
+    for row in table5_rows(result):
+        t.add_row(*row)
+    console.print(t)
+    out = Path(args.out)
+    files = write_table5(result, out, entry=args.entry, title=ENTRIES[args.entry])
+    console.print(f"report: {files['md']}, {files['json']}")
     return 0

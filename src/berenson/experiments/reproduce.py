@@ -11,6 +11,8 @@ Three families:
   the lab, half learn one museum day each (the paintings), then all scan 106 test images
   for a goal; on the built-in study (``builtin``) the test has 18 images.
 - **survey** (RO-MAN 2017 Table IV): the two-group statistics of the seed's Table III answers.
+- **readability** (RO-MAN 2017 Table V): simulated visitors watch visits of the default museum
+  (:mod:`berenson.experiments.readability`).
 """
 
 from __future__ import annotations
@@ -46,19 +48,26 @@ POPULATION_ENTRIES = {
 SURVEY_ENTRIES = {
     "roman2017-table4": "RO-MAN 2017 Table IV: survey statistics of the seed's Table III answers (Q1 p = 0.3301)",
 }
+READABILITY_ENTRIES = {
+    "roman2017-table5": "RO-MAN 2017 Table V: simulated visitors read the robot's taste "
+    "(seeds: 0.57 = 12/21 over 18 objects mentioned < 3 times, 0.76 = 46/60 over 11 objects)",
+}
 RECOGNITION_ENTRIES = dict(ENTRIES)
-ENTRIES = {**RECOGNITION_ENTRIES, **POPULATION_ENTRIES, **SURVEY_ENTRIES}
+ENTRIES = {**RECOGNITION_ENTRIES, **POPULATION_ENTRIES, **SURVEY_ENTRIES, **READABILITY_ENTRIES}
 KINDS = ("coil", "paintings", "builtin")
 
 
 def family(entry: str) -> str:
-    """``"recognition"``, ``"population"`` or ``"survey"``: which protocol an entry runs."""
+    """``"recognition"``, ``"population"``, ``"survey"`` or ``"readability"``: which protocol
+    an entry runs."""
     if entry in RECOGNITION_ENTRIES:
         return "recognition"
     if entry in POPULATION_ENTRIES:
         return "population"
     if entry in SURVEY_ENTRIES:
         return "survey"
+    if entry in READABILITY_ENTRIES:
+        return "readability"
     raise BerensonError(f"unknown reproduction {entry!r} (one of {', '.join(sorted(ENTRIES))})")
 
 
