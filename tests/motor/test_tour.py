@@ -5,13 +5,14 @@ from __future__ import annotations
 import numpy as np
 
 from berenson.experiments.visit import rooms_reached
-from berenson.motor.behaviours import RouteFollower, BehaviourParams
+from berenson.motor.behaviours import BehaviourParams, RouteFollower
 from berenson.motor.controller import MotorController, MotorParams
 from berenson.world.museum import default_museum
 from berenson.world.sim import SimRobot
 
 
-def _walk(museum, seconds: float, seed: int, params: MotorParams = MotorParams()) -> np.ndarray:
+def _walk(museum, seconds: float, seed: int) -> np.ndarray:
+    params = MotorParams()
     robot = SimRobot(museum, None, rng=seed)
     ctrl = MotorController(params, route=museum.route, rng=seed)
     xy = []

@@ -15,8 +15,10 @@ HELP = "teach Berenson, let it visit the simulated museum alone, and write an HT
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
-        "--minutes", type=float, default=6.0,
-        help="simulated minutes of visit (default 6: the robot tours the three rooms)"
+        "--minutes",
+        type=float,
+        default=6.0,
+        help="simulated minutes of visit (default 6: the robot tours the three rooms)",
     )
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.add_argument(
@@ -26,11 +28,15 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--out", metavar="DIR", default="out/demo", help="report folder (default out/demo)"
     )
     p.add_argument(
-        "--habituation", action=argparse.BooleanOptionalAction, default=True,
+        "--habituation",
+        action=argparse.BooleanOptionalAction,
+        default=True,
         help="stop in front of liked artworks for a while (default on; --no-habituation: off)",
     )
     p.add_argument(
-        "--model", choices=("nm", "om"), default="nm",
+        "--model",
+        choices=("nm", "om"),
+        default="nm",
         help="the brain's read-out: nm (normalisation + competition, default) or om (old model)",
     )
     p.add_argument(

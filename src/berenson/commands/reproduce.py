@@ -192,7 +192,12 @@ def _run_readability(args: argparse.Namespace) -> int:
     from rich.table import Table
 
     from berenson.errors import BerensonError
-    from berenson.experiments.readability import TABLE5_HEADER, run_table5, table5_rows, write_table5
+    from berenson.experiments.readability import (
+        TABLE5_HEADER,
+        run_table5,
+        table5_rows,
+        write_table5,
+    )
     from berenson.experiments.reproduce import ENTRIES
     from berenson.experiments.visit import VisitParams
 
@@ -212,7 +217,9 @@ def _run_readability(args: argparse.Namespace) -> int:
             err.print(f"visit {done} of {total} done")
 
     result = run_table5(params, seeds, progress=progress)
-    t = Table(title=f"{args.entry}: {args.visits} visits of {params.visit_s:.0f} s, simulated visitors")
+    t = Table(
+        title=f"{args.entry}: {args.visits} visits of {params.visit_s:.0f} s, simulated visitors"
+    )
     for col in TABLE5_HEADER:
         t.add_column(col, justify="left" if col == "objects" else "right")
     for row in table5_rows(result):

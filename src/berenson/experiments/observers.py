@@ -164,7 +164,9 @@ class Observers:
         }
 
 
-def table5(per_object: dict[str, dict[str, int]], *, often_at: int = 3) -> dict[str, dict[str, Any]]:
+def table5(
+    per_object: dict[str, dict[str, int]], *, often_at: int = 3
+) -> dict[str, dict[str, Any]]:
     """Table V: objects mentioned ``1 .. often_at - 1`` times (``few``) and ``>= often_at``
     (``often``): number of objects, right, observations and rate (right / observations)."""
     out: dict[str, dict[str, Any]] = {}
@@ -247,7 +249,9 @@ def _stand_point(
     return np.asarray(robot_xy, dtype=float).copy()
 
 
-def _glances(n: int, dt_s: float, share: float, mean_s: float, g: np.random.Generator) -> np.ndarray:
+def _glances(
+    n: int, dt_s: float, share: float, mean_s: float, g: np.random.Generator
+) -> np.ndarray:
     """``n`` samples alternating looking / not looking in exponential spells (``share`` looking)."""
     out = np.zeros(n, dtype=bool)
     if share <= 0:
@@ -377,7 +381,9 @@ def observe(
     return Observers(p, observations, positions_m, windows_s, attentive)
 
 
-def observe_visit(result: Any, params: ObserverParams = ObserverParams(), rng: RngLike = None) -> Observers:
+def observe_visit(
+    result: Any, params: ObserverParams = ObserverParams(), rng: RngLike = None
+) -> Observers:
     """:func:`observe` on a :class:`~berenson.experiments.visit.VisitResult` (its timeline's
     true poses and expressions, the taught values as the truth)."""
     tl = result.timeline

@@ -87,7 +87,9 @@ TABLE5_HEADER = ["objects", "n objects", "right", "observed", "rate",
                  "per visit mean +- sd (range)", "seeds n / right / obs. / rate"]  # fmt: skip
 
 
-def write_table5(result: dict[str, Any], out_dir: Path, *, entry: str, title: str) -> dict[str, Path]:
+def write_table5(
+    result: dict[str, Any], out_dir: Path, *, entry: str, title: str
+) -> dict[str, Path]:
     """``<entry>.md`` and ``<entry>.json`` in ``out_dir``."""
     from berenson.experiments.population_report import markdown_table
 

@@ -559,7 +559,9 @@ def summarise_visits(summaries: Sequence[dict[str, Any]], seeds: Sequence[int]) 
     watched = [d["readability"] for d in summaries if "readability" in d]
     obs = sum(r["observations"] for r in watched)
     obs_right = sum(r["right"] for r in watched)
-    shares = [d["rooms_reached_share"] for d in summaries if d.get("rooms_reached_share") is not None]
+    shares = [
+        d["rooms_reached_share"] for d in summaries if d.get("rooms_reached_share") is not None
+    ]
     return {
         "seeds": [int(s) for s in seeds],
         "visits_reaching_every_room": int(sum(s_ == 1.0 for s_ in shares)),
