@@ -161,6 +161,7 @@ class Observers:
             "right": right,
             "rate": right / n if n else None,
             "observers_who_marked": len({o.observer for o in self.observations}),
+            "positions_m": np.round(self.positions_m, 3).tolist(),
         }
 
 

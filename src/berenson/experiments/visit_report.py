@@ -28,36 +28,6 @@ EXPRESSION_VALUE = {
 }
 
 
-def _map_image(result: VisitResult) -> np.ndarray:
-    import cv2
-
-    from berenson.world.render import draw_map
-
-    museum = result.museum
-    px = 20.0
-    img = np.ascontiguousarray(
-        draw_map(museum, trajectory=result.trajectory, labels=True, route=True, px_per_m=px)
-    )
-    lo = museum.outline.min(axis=0)
-    H = img.shape[0]
-    margin = 20
-
-    def to_px(xy: np.ndarray) -> tuple[int, int]:
-        return int(margin + (xy[0] - lo[0]) * px), int(H - margin - (xy[1] - lo[1]) * px)
-
-    for a in museum.artworks:
-        col = VALUE_RGB.get(result.learned.get(a.id, "neutral"), VALUE_RGB["neutral"])
-        cv2.line(img, to_px(a.face[:2]), to_px(a.face[2:]), col, 7, cv2.LINE_AA)
-        taught = result.taught.get(a.id)
-        if taught:
-            c = a.centre_xy + 0.35 * a.normal
-            cv2.circle(img, to_px(c), 5, VALUE_RGB[taught], -1, cv2.LINE_AA)
-    if len(result.trajectory):
-        cv2.circle(img, to_px(result.trajectory[0, :2]), 6, (0, 160, 0), -1, cv2.LINE_AA)
-        cv2.circle(img, to_px(result.trajectory[-1, :2]), 6, (0, 0, 0), 2, cv2.LINE_AA)
-    return img
-
-
 def _timeline_png(result: VisitResult, path: Path) -> None:
     import matplotlib
 
@@ -146,7 +116,9 @@ def write_report(result: VisitResult, out_dir: str | Path) -> dict[str, Path]:
         "timeline": out / "timeline.png",
     }
     write_json(files["summary"], result.summary)
-    write_image(files["map"], np.ascontiguousarray(_map_image(result)[..., ::-1]))
+    from berenson.experiments.visit_tables import write_map
+
+    write_map(result, files["map"])
     _timeline_png(result, files["timeline"])
     snaps = []
     for k, s in enumerate(result.snapshots):
@@ -171,13 +143,16 @@ def _fmt(v: Any) -> str:
 
 
 def _html(result: VisitResult, snaps: list[tuple[str, dict[str, Any]]]) -> str:
+    from berenson.experiments.visit_tables import html_table, readability_html, summary_rows
+
     s = result.summary
-    keys = ["approach_ratio", "time_near_liked_s", "time_near_disliked_s", "expression_agreement", "agreement_frames", "approach_ratio_learned", "expression_agreement_learned",
-            "collisions", "distance_m", "visit_s", "habituation", "habituation_stops", "behaviours_off", "learned_agrees_with_taught",
-            "head", "realtime_factor"]  # fmt: skip
-    rows = "".join(f"<tr><th>{k}</th><td>{_fmt(s.get(k))}</td></tr>" for k in keys)
+    rows = html_table(["figure", "value", "what it means"], summary_rows(s))
+    names = {a.id: a.name for a in result.museum.artworks}
+    readable = (
+        readability_html(s["readability"], result.taught, names) if "readability" in s else ""
+    )
     near = "".join(
-        f"<tr><td>{html.escape(a)}</td><td style='color:rgb{VALUE_RGB[result.taught.get(a, 'neutral')]}'>"
+        f"<tr><td>{html.escape(names.get(a, a))}</td><td style='color:rgb{VALUE_RGB[result.taught.get(a, 'neutral')]}'>"
         f"{html.escape(result.taught.get(a, '-'))}</td><td style='color:rgb{VALUE_RGB[result.learned.get(a, 'neutral')]}'>"
         f"{html.escape(result.learned.get(a, '-'))}</td><td>{v:.1f}</td></tr>"
         for a, v in sorted(s["time_near_s"].items(), key=lambda kv: -kv[1])
@@ -195,18 +170,32 @@ img{{max-width:100%}}</style></head><body>
 <h1>Berenson visits the museum</h1>
 <p>Teaching phase: a visitor judged every artwork; the robot was centred on it and learned
 {s["taught_views"]} views. Visiting phase: {s["visit_s"]:.0f} simulated seconds alone.</p>
-<h2>Summary</h2><table>{rows}</table>{"<ul>" + msgs + "</ul>" if msgs else ""}
-<h2>Trajectory</h2><p>Artworks coloured by the value the robot learned (red positive, blue
-negative, yellow neutral, pink surprise); the dot in front of each is the taught value.
-Green: start; black ring: end.</p><img src="map.png">
+<h2>Summary</h2>{rows}{"<ul>" + msgs + "</ul>" if msgs else ""}
+<h2>Is the robot readable? (RO-MAN 2017 Table V)</h2>{readable}
+<h2>Trajectory</h2><p>Artworks coloured by the value the robot learned (red liked, blue
+disliked, yellow neutral); the dot in front of each is the taught value. Legend below the
+plan.</p><img src="map.png">
 <h2>Timeline</h2><img src="timeline.png">
 <p>The head's four expressions (joy, sadness, neutral, surprise), drawn from their servo poses:</p>
 <img src="faces.png">
 <h2>Camera snapshots</h2><p>Focus points in the colour of their value; cross: the winner.</p>{shots}
 <h2>Time near each artwork (within {s.get("near_m", 2.0)} m, facing it)</h2>
-<table><tr><th>artwork</th><th>taught</th><th>learned</th><th>seconds</th></tr>{near}</table>
+<table><tr><th>artwork</th><th>taught value</th><th>learned value</th><th>time near it (s)</th></tr>{near}</table>
 <p>Raw numbers: <a href="summary.json">summary.json</a>.</p></body></html>
 """
+
+
+#: Column headers of the per-seed table in words with units.
+SEED_COLUMN_WORDS = {
+    "seed": "seed", "rooms_reached_share": "share of rooms reached",
+    "approach_ratio": "approach ratio", "time_near_liked_s": "near liked (s)",
+    "time_near_disliked_s": "near disliked (s)", "time_near_neutral_s": "near neutral (s)",
+    "expression_agreement": "face agreement", "agreement_frames": "moments filled by an artwork",
+    "collisions": "collisions", "distance_m": "distance (m)",
+    "observations": "visitors' marks", "observations_right": "marks right",
+    "learned_agrees_with_taught": "artworks learned as taught",
+    "realtime_factor_cpu": "speed (x real time, CPU)",
+}  # fmt: skip
 
 
 def write_seeds_report(agg: dict[str, Any], out_dir: str | Path) -> dict[str, Path]:
@@ -263,7 +252,7 @@ def write_seeds_report(agg: dict[str, Any], out_dir: str | Path) -> dict[str, Pa
     fig.tight_layout()
     save_figure(fig, files["png"])
 
-    head = "".join(f"<th>{html.escape(k)}</th>" for k in SEED_COLUMNS)
+    head = "".join(f"<th>{html.escape(SEED_COLUMN_WORDS.get(k, k))}</th>" for k in SEED_COLUMNS)
     body = "".join(
         "<tr>" + "".join(
             f"<td><a href='seed_{r['seed']}/index.html'>{r['seed']}</a></td>" if k == "seed" else f"<td>{_fmt(r[k])}</td>"
@@ -271,11 +260,24 @@ def write_seeds_report(agg: dict[str, Any], out_dir: str | Path) -> dict[str, Pa
         ) + "</tr>"
         for r in rows
     )  # fmt: skip
-    pooled = "".join(
-        f"<tr><th>{k}</th><td>{_fmt(agg[k])}</td></tr>"
-        for k in ("approach_ratio_pooled", "approach_ratio_median", "approach_ratio_min", "seeds_with_approach_ratio_above_1",
-                  "time_near_liked_s", "time_near_disliked_s", "expression_agreement_pooled", "agreement_frames", "collisions", "distance_m")
-    )  # fmt: skip
+    from berenson.experiments.visit_tables import html_table, table5_header, table5_rows
+
+    n = len(rows)
+    pooled = html_table(["figure", "value", "what it means"], [
+        ("visits reaching every room", f"{agg.get('visits_reaching_every_room', 'n/a')} of {n}", ""),
+        ("approach ratio, pooled", _fmt(agg["approach_ratio_pooled"]), agg.get("approach_ratio_definition", "")),
+        ("approach ratio, median / lowest", f"{_fmt(agg['approach_ratio_median'])} / {_fmt(agg['approach_ratio_min'])}", "over the visits"),
+        ("time near liked / disliked artworks", f"{agg['time_near_liked_s']:.0f} s / {agg['time_near_disliked_s']:.0f} s", "all visits together"),
+        ("face agreement, pooled", _fmt(agg["expression_agreement_pooled"]),
+         f"share of the {agg['agreement_frames']} moments filled by an artwork at which the face showed its taught value"),
+        ("collisions", str(agg["collisions"]), "all visits together"),
+        ("distance walked", f"{agg['distance_m']:.0f} m", "all visits together"),
+        ("simulated visitors' marks right", f"{agg.get('observations_right', 'n/a')} of {agg.get('observations', 'n/a')}", ""),
+    ])  # fmt: skip
+    if "table5" in agg:
+        pooled += "<h2>Readability (RO-MAN 2017 Table V), all visits</h2>" + html_table(
+            table5_header(True), table5_rows(agg["table5"])
+        )
     write_text(
         files["html"],
         f"""<!doctype html><html><head><meta charset="utf-8"><title>Berenson: {len(rows)} visits</title>
@@ -284,7 +286,7 @@ td,th{{border:1px solid #ccc;padding:2px 8px;text-align:left}} img{{max-width:10
 <h1>Berenson visits the museum: {len(rows)} seeds</h1>
 <p>Each seed draws the visitors' judgements, the teaching and the visit anew. Pooled figures add
 the seconds and the frames of every visit.</p>
-<h2>Pooled</h2><table>{pooled}</table>
+<h2>Pooled</h2>{pooled}
 <h2>Per seed</h2><img src="seeds.png"><table><tr>{head}</tr>{body}</table>
 <p>Raw numbers: <a href="seeds.json">seeds.json</a>, <a href="seeds.csv">seeds.csv</a>.</p></body></html>
 """,
