@@ -14,10 +14,11 @@ from berenson.experiments.reproduce import ENTRIES, family
 
 def test_every_entry_has_a_family() -> None:
     families = {family(e) for e in ENTRIES}
-    assert families == {"recognition", "population", "survey"}
+    assert families == {"recognition", "population", "survey", "readability"}
     assert {"paladyn2018-table1", "paladyn2018-table3", "paladyn2018-table4",
             "paladyn2018-fig18", "paladyn2018-fig19", "roman2017-table4",
-            "roman2017-table2", "roman2017-fig8", "roman2017-fig9"} <= set(ENTRIES)  # fmt: skip
+            "roman2017-table2", "roman2017-fig8", "roman2017-fig9", "roman2017-table5",
+            "paladyn2018-table2", "paladyn2018-fig16", "paladyn2018-fig17"} <= set(ENTRIES)  # fmt: skip
 
 
 def test_recognition_entry_builtin(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -81,6 +82,24 @@ def test_population_entries_builtin_share_one_run(
         == 0
     )
     assert "Fisher's exact p" in capsys.readouterr().out
+    # the first test's entries: the seeds' Table 2 beside ours (the builtin test has 18 images)
+    assert (
+        main(["reproduce", "paladyn2018-table2", "--kind", "builtin", "--out", str(out), "--quiet"])
+        == 0
+    )
+    printed = capsys.readouterr().out
+    assert "Table 2" in printed and "85" in printed and "78.4" not in printed
+    t2 = json.loads((out / "paladyn2018-table2.json").read_text())
+    assert t2["populations"] == doc["populations"] and t2["seed_table"] == "table2"
+    assert "seed, 18 img" in (out / "paladyn2018-table2.md").read_text()
+    assert (
+        main(["reproduce", "paladyn2018-fig16", "--kind", "builtin", "--out", str(out), "--quiet"])
+        == 0
+    )
+    capsys.readouterr()
+    assert [
+        Path(f).name for f in json.loads((out / "paladyn2018-fig16.json").read_text())["figures"]
+    ] == ["fig_mean_iterations.png"]
 
 
 def test_survey_entry(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -106,6 +125,10 @@ def test_survey_entry(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> Non
             "--param is an",
         ),
         (["roman2017-table4", "--seed", "3"], "takes only --out"),
+        (["roman2017-table5", "--visits", "0"], "--visits"),
+        (["roman2017-table5", "--minutes", "-1"], "--minutes"),
+        (["roman2017-table5", "--kind", "builtin"], "the readability entry takes"),
+        (["paladyn2018-table3", "--kind", "builtin", "--visits", "3"], "readability entry"),
     ],
 )
 def test_bad_options_one_line(tmp_path: Path, capsys, args: list[str], message: str) -> None:
@@ -119,3 +142,16 @@ def test_population_entry_without_dev_data(tmp_path: Path, capsys) -> None:
     assert main(args) != 0
     err = _err(capsys)
     assert "dev data folder not found" in err and str(missing) in err
+
+
+def test_readability_entry(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "t5"
+    args = ["reproduce", "roman2017-table5", "--visits", "1", "--minutes", "0.5", "--quiet"]
+    assert main([*args, "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "OM < 3" in printed and "0.57" in printed and "0.76" in printed
+    doc = json.loads((out / "roman2017-table5.json").read_text())
+    assert doc["seeds"] == [0] and doc["visit_s"] == 30.0 and doc["brain_model"] == "nm"
+    assert set(doc["table5"]) == {"few", "often"}
+    assert doc["seeds_table5"]["few"]["rate"] == 0.57
+    assert "| OM >= 3 |" in (out / "roman2017-table5.md").read_text()

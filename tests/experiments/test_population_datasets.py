@@ -156,3 +156,25 @@ def test_shipped_dev_study(dev_data, monkeypatch):
     tested = {g.image.partition("#")[0] for g in data.tests}
     assert tested.isdisjoint({s.image.partition("#")[0] for s in data.museum.samples})
     ds.check_images([g.image for g in data.tests[:5]], where="tests")
+
+
+@pytest.mark.shared_data
+def test_shipped_first_test_is_built_like_the_106(dev_data, monkeypatch):
+    monkeypatch.setenv("BERENSON_DATA", str(dev_data.parent))
+    data = ds.shipped_study("dev", tests="first_tests")
+    full = ds.shipped_study("dev")
+    assert len(data.tests) == 18 and data.lab == full.lab and data.museum == full.museum
+    refs = [g.image for g in data.tests]
+    assert sum(r.startswith("dev:aic-paintings/") for r in refs) == 9
+    assert sum(r.startswith("dev:yale-faces/") for r in refs) == 9
+    # new environments: neither hung in the museum nor among the 106 test images
+    seen = {s.image.partition("#")[0] for s in full.museum.samples}
+    assert set(refs).isdisjoint(seen | {g.image for g in full.tests})
+    assert all(g.tolerance == 0.08 and g.goal in ("positive", "negative") for g in data.tests)
+    # the shipped annotations are what the builder gives, goal points among the salient ones
+    built = ds.build_dev_first_test(dev_data)
+    assert [(g.image, g.goal) for g in built] == [(g.image, g.goal) for g in data.tests]
+    np.testing.assert_allclose(
+        [(g.gx, g.gy) for g in built], [(g.gx, g.gy) for g in data.tests], atol=1e-4
+    )  # fmt: skip  (the CSV keeps 4 decimals)
+    ds.check_images(refs[:3], where="tests")

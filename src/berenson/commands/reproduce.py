@@ -8,7 +8,8 @@ from berenson.commands._common import add_brain_options
 
 HELP = (
     "reproduce a table or figure of the papers (recognition: Paladyn sec. 5, RO-MAN Fig. 8-9, "
-    "Table II; population: Paladyn Tables 1, 3, 4, Figs. 18-19; survey: RO-MAN Table IV)"
+    "Table II; population: Paladyn Tables 1-4, Figs. 16-19; survey: RO-MAN Table IV; "
+    "readability: RO-MAN Table V)"
 )
 
 
@@ -104,6 +105,7 @@ def _run_population(args: argparse.Namespace) -> int:
     from berenson.errors import BerensonError
     from berenson.experiments.population_report import format_number
     from berenson.experiments.reproduce import (
+        FIRST_TEST_ENTRIES,
         population_tables,
         run_population_entry,
         write_population_entry,
@@ -120,7 +122,8 @@ def _run_population(args: argparse.Namespace) -> int:
     summary, folder = run_population_entry(kind=kinds.pop(), out_dir=out,
                                            data_dir=Path(args.data) if args.data else None,
                                            seed=args.seed, workers=args.workers,
-                                           progress=not args.quiet)  # fmt: skip
+                                           progress=not args.quiet,
+                                           first_test=args.entry in FIRST_TEST_ENTRIES)  # fmt: skip
     console = Console()
     for title, header, rows in population_tables(args.entry, summary):
         t = Table(title=f"{args.entry}: {title}")
@@ -167,8 +170,9 @@ def _no_recognition_options(args: argparse.Namespace, kind: str) -> None:
 
 def _short(column: str) -> str:
     """A console-width column name (the CSV and markdown keep the long ones)."""
-    if column.endswith(" (seed, 106 img)"):
-        return "seed " + column.removesuffix(" (seed, 106 img)")
+    for n in ("106", "18"):
+        if column.endswith(f" (seed, {n} img)"):
+            return "seed " + column.removesuffix(f" (seed, {n} img)")
     return column.removesuffix(" (ours)").replace(" robots after T1", " after T1")
 
 

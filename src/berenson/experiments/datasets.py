@@ -574,6 +574,38 @@ def build_dev(dev_dir: Path, *, rng: RngLike = ANNOTATION_SEED, n_objects: int =
     )
 
 
+def build_dev_first_test(
+    dev_dir: Path, *, rng: RngLike = ANNOTATION_SEED + 1, n_paintings: int = 9, n_faces: int = 9
+) -> tuple[Goal, ...]:
+    """Paladyn's first test (18 images, Table 2) built as :func:`build_dev`'s 106: new
+    environments (paintings the museum never hung and Yale faces, none of them among the 106
+    test images), a goal zone on a salient point and a goal value each (:func:`choose_goals`)."""
+    gen = as_generator(rng)
+    study = shipped_study("dev")
+    used = {s.image.partition("#")[0] for s in study.museum.samples}
+    used |= {g.image.partition("#")[0] for g in study.tests}
+    art = [
+        n
+        for n in _painting_names(dev_dir / "aic-paintings")
+        if f"dev:aic-paintings/{n}" not in used
+    ]
+    faces = [
+        p.name
+        for p in sorted((dev_dir / "yale-faces").glob("*.png"))
+        if f"dev:yale-faces/{p.name}" not in used
+    ]
+    if len(art) < n_paintings or len(faces) < n_faces:
+        raise BerensonError("not enough unused paintings or faces for the first test", path=dev_dir)
+    refs = [
+        f"dev:aic-paintings/{art[i]}"
+        for i in sorted(gen.choice(len(art), n_paintings, replace=False))
+    ]
+    refs += [
+        f"dev:yale-faces/{faces[i]}" for i in sorted(gen.choice(len(faces), n_faces, replace=False))
+    ]
+    return choose_goals(refs, rng=gen)
+
+
 def _painting_names(art_dir: Path) -> list[str]:
     csv_path = art_dir / "paintings.csv"
     if not csv_path.exists():
@@ -613,7 +645,7 @@ def load_study(
     )
 
 
-def dev_study(dev_dir: str | os.PathLike[str] | None = None) -> StudyData:
+def dev_study(dev_dir: str | os.PathLike[str] | None = None, *, tests: str = "tests") -> StudyData:
     """The shipped study on the shared dev data (COIL-100 lab, paintings museum, 106 tests).
 
     ``dev_dir`` (default :func:`berenson.paths.dev_data_dir`) becomes ``BERENSON_DATA``'s
@@ -625,12 +657,13 @@ def dev_study(dev_dir: str | os.PathLike[str] | None = None) -> StudyData:
     if not dev.is_dir():
         raise BerensonError("dev data folder not found (set --dev-dir or BERENSON_DATA)", path=dev)
     os.environ[ENV_VAR] = str(dev.resolve().parent)
-    return shipped_study("dev")
+    return shipped_study("dev", tests=tests)
 
 
-def shipped_study(kind: str) -> StudyData:
-    """The study whose annotations ship in ``berenson/data`` (``builtin`` or ``dev``)."""
-    files = [DATA_DIR / f"population_{kind}_{k}.csv" for k in ("lab", "museum", "tests")]
+def shipped_study(kind: str, *, tests: str = "tests") -> StudyData:
+    """The study whose annotations ship in ``berenson/data`` (``builtin`` or ``dev``);
+    ``tests="first_tests"``: the dev study's first test (18 images) instead of its 106."""
+    files = [DATA_DIR / f"population_{kind}_{k}.csv" for k in ("lab", "museum", tests)]
     if not all(f.exists() for f in files):
-        raise BerensonError(f"no shipped annotations for {kind!r}", path=DATA_DIR)
-    return load_study(*files, name=kind)
+        raise BerensonError(f"no shipped annotations for {kind!r} ({tests})", path=DATA_DIR)
+    return load_study(*files, name=kind if tests == "tests" else f"{kind}-{tests}")

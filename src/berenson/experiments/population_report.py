@@ -93,11 +93,14 @@ def _csv(header: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
 
 
 def summary_rows(out: dict[str, Any]) -> tuple[list[str], list[list[Any]]]:
-    """Tables 2-4 with the seed's Table 3/4 beside ours."""
+    """Tables 2-4 with the seed's Table 3/4 beside ours (its Table 2, the first test of 18
+    images, when ``out["seed_table"] == "table2"``; it gives no success count: "-")."""
     before = out.get("before_t2", {})
     same = [p for p in ("P1", "P2") if p in before]  # the same robots after T1 only
+    first = out.get("seed_table") == "table2"
+    n_seed = 18 if first else 106
     header = ["measure", *[f"{p} (ours)" for p in POPS], *[f"{p} robots after T1 (ours)" for p in same],
-              *[f"{p} (seed, 106 img)" for p in POPS]]  # fmt: skip
+              *[f"{p} (seed, {n_seed} img)" for p in POPS]]  # fmt: skip
     rows = []
     eps = out["params"]
     rows.append(["eps1", eps["eps1_t1"], eps["eps1_t2"], eps["eps1_t2"],
@@ -105,7 +108,10 @@ def summary_rows(out: dict[str, Any]) -> tuple[list[str], list[list[Any]]]:
     for key, name in ROWS:
         ours = [out["populations"][p][key] for p in POPS]
         ours_before = [before[p].get(key) for p in same]
-        seed = [SEED_TABLE3[p].get(key, 106 - SEED_TABLE3[p]["successes"]) for p in POPS]
+        if first:
+            seed = [SEED_TABLE2[p].get(key, "-") for p in POPS]
+        else:
+            seed = [SEED_TABLE3[p].get(key, 106 - SEED_TABLE3[p]["successes"]) for p in POPS]
         rows.append([name, *ours, *ours_before, *seed])
     return header, rows
 

@@ -9,7 +9,8 @@ Three families:
   walls) or from scikit-image's bundled images (``builtin``).
 - **population** (Paladyn 2018 section 6): 16 robots learn the lab (COIL-100), half relearn
   the lab, half learn one museum day each (the paintings), then all scan 106 test images
-  for a goal; on the built-in study (``builtin``) the test has 18 images.
+  for a goal (Table 2 and Figs. 16-17: the first test's 18 images); on the built-in study
+  (``builtin``) the test has 18 images.
 - **survey** (RO-MAN 2017 Table IV): the two-group statistics of the seed's Table III answers.
 - **readability** (RO-MAN 2017 Table V): simulated visitors watch visits of the default museum
   (:mod:`berenson.experiments.readability`).
@@ -39,6 +40,9 @@ ENTRIES = {
 POPULATION_ENTRIES = {
     "paladyn2018-population": "Paladyn 2018 sec. 6: the population study (the entries below together)",
     "paladyn2018-table1": "Paladyn 2018 Table 1: each robot's lab recognition before and after its second learning",
+    "paladyn2018-table2": "Paladyn 2018 Table 2: the first test (18 images): mean, deviation and mean of minimum of the iterations (seeds: 82/82/85, 47/47/57, 35/35/24)",
+    "paladyn2018-fig16": "Paladyn 2018 Figure 16: mean and deviation of the iteration of matching, first test (18 images)",
+    "paladyn2018-fig17": "Paladyn 2018 Figure 17: mean of the per-image minimum iteration, first test (18 images)",
     "paladyn2018-table3": "Paladyn 2018 Table 3: mean, deviation and mean of minimum of the iterations of matching",
     "paladyn2018-table4": "Paladyn 2018 Table 4: test images where a robot of each population finds the goal",
     "paladyn2018-mad": "Paladyn 2018 sec. 6.3.2: per-image MAD of P1 vs P2 and Fisher's exact test",
@@ -202,13 +206,18 @@ def write_report(results: list[KindResult], out_dir: Path, *, entry: str, params
 # --------------------------------------------------------------------------- population
 
 
-def population_data(kind: str, data_dir: Path | None = None):
+#: The entries of Paladyn's first test (18 images); the others use the 106-image test.
+FIRST_TEST_ENTRIES = ("paladyn2018-table2", "paladyn2018-fig16", "paladyn2018-fig17")
+
+
+def population_data(kind: str, data_dir: Path | None = None, *, first_test: bool = False):
     """The study of the population entries: ``"dev"`` (COIL-100 lab, paintings museum, 106
-    test images from the shared dev data) or ``"builtin"`` (scikit-image pictures)."""
+    test images from the shared dev data, or with ``first_test`` the 18 of the first test) or
+    ``"builtin"`` (scikit-image pictures, 18 test images either way)."""
     from berenson.experiments.datasets import dev_study, shipped_study
 
     if kind == "dev":
-        return dev_study(data_dir)
+        return dev_study(data_dir, tests="first_tests" if first_test else "tests")
     if kind == "builtin":
         return shipped_study("builtin")
     raise BerensonError(
@@ -224,18 +233,23 @@ def run_population_entry(
     seed: int = 0,
     workers: int = 1,
     progress: bool = True,
+    first_test: bool = False,
 ) -> tuple[dict, Path]:
     """Run (or resume) the seed's population protocol; returns the analysis and its folder
-    (tables, figures, per-robot results and report.html, see ``berenson population``)."""
+    (tables, figures, per-robot results and report.html, see ``berenson population``).
+    ``first_test``: the dev study's 18-image first test (Table 2, Figs. 16-17)."""
     from berenson.experiments import population as pop
     from berenson.experiments.population_report import write_report as write_population
 
-    data = population_data(kind, data_dir)
-    folder = out_dir / f"population-{kind}-seed{seed}"
+    first = first_test and kind == "dev"
+    data = population_data(kind, data_dir, first_test=first)
+    folder = out_dir / f"population-{kind}{'-first' if first else ''}-seed{seed}"
     result = pop.run_population(data, pop.PopulationParams(), rng=seed, out_dir=folder,
                                 workers=workers, progress=progress)  # fmt: skip
     summary = pop.analyse(result)
     summary["seed"] = seed
+    if first_test:
+        summary["seed_table"] = "table2"  # the seeds' numbers beside ours: the first test
     write_population(summary, pop.iteration_matrices(result), folder)
     return summary, folder
 
@@ -251,6 +265,16 @@ def population_tables(entry: str, summary: dict) -> list[tuple[str, list[str], l
         f"Table 3: iterations of matching ({n} test images, cap {cap})",
         header,
         [r for r in rows if r[0] not in ("Success (images where a robot matches)", "Fails")],
+    )
+    t2 = (f"Table 2: iterations of matching, first test ({n} test images, cap {cap})", *t3[1:])
+    fig1617 = (
+        "Figures 16-17: the per-population bars (mean, deviation, mean of minimum), first test",
+        header,
+        [
+            r
+            for r in rows
+            if r[0] in ("Mean of iterations", "Deviation", "Mean of min of iterations")
+        ],
     )
     t4 = (
         f"Table 4: test images where a robot matches ({n} test images)",
@@ -283,6 +307,9 @@ def population_tables(entry: str, summary: dict) -> list[tuple[str, list[str], l
         "paladyn2018-mad": [mad],
         "paladyn2018-fig18": [fig],
         "paladyn2018-fig19": [fig],
+        "paladyn2018-table2": [t2],
+        "paladyn2018-fig16": [fig1617],
+        "paladyn2018-fig17": [fig1617],
     }[entry]  # fmt: skip
 
 
@@ -292,6 +319,8 @@ def write_population_entry(entry: str, summary: dict, folder: Path, out_dir: Pat
 
     figures = {"paladyn2018-fig18": ["fig_mean_iterations.png"],
                "paladyn2018-fig19": ["fig_min_iterations.png"],
+               "paladyn2018-fig16": ["fig_mean_iterations.png"],
+               "paladyn2018-fig17": ["fig_min_iterations.png"],
                "paladyn2018-population": ["fig_mean_iterations.png", "fig_min_iterations.png",
                                           "fig_mad.png"]}.get(entry, [])  # fmt: skip
     md = [f"# Reproduction: {entry}", "", ENTRIES[entry], "",
