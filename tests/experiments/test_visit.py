@@ -53,6 +53,25 @@ def test_visit_runs_and_reports_the_metrics(result) -> None:
     assert s["show_doubt"] is False and 0 <= s["doubt_frames"] <= s["agreement_frames"]
     if s["agreement_frames"] > s["doubt_frames"]:
         assert 0.0 <= s["expression_agreement_clear"] <= 1.0
+    # issue 13: rooms, neutral time, the ratio's meaning, the simulated visitors
+    assert s["rooms"] == ["west", "hall", "east"] and s["rooms_reached"] == ["west"]
+    assert s["rooms_reached_share"] == pytest.approx(1 / 3)
+    assert s["time_near_neutral_s"] >= 0 and "1.0 = no preference" in s["approach_ratio_definition"]
+    rd = s["readability"]
+    assert rd["params"]["n_observers"] == 20 and len(rd["positions_m"]) == 20
+    assert set(rd["per_object"]) == set(s["time_near_s"])
+    assert (
+        rd["right"] <= rd["observations"] == sum(d["mentioned"] for d in rd["per_object"].values())
+    )
+    assert s["brain_model"] == "nm" and s["habituation"] is True
+    assert {"x_m", "y_m"} <= set(result.timeline)
+    np.testing.assert_allclose(result.timeline["x_m"][0], result.museum.start.x_m)
+
+
+def test_rooms_reached_in_order(museum) -> None:
+    path = np.array([[30.0, 5.0], [3.0, 3.0], [3.0, 4.0]])
+    assert V.rooms_reached(museum, path) == ["west", "east"]
+    assert V.rooms_reached(museum, np.zeros((0, 2))) == []
 
 
 def test_same_seed_same_visit(museum, result) -> None:
@@ -110,6 +129,7 @@ def test_teaching_poses_centre_the_artwork(museum) -> None:
         ({"visit_s": 0}, "visit_s"),
         ({"fill_fraction": 1.5}, "fill_fraction"),
         ({"teach_distances_m": ()}, "teach_distances_m"),
+        ({"brain_model": "xm"}, "brain_model"),
     ],
 )
 def test_params_validated(kw: dict, field: str) -> None:
@@ -129,6 +149,27 @@ def test_report_files(result, tmp_path) -> None:
     assert summary["collisions"] == 0
     html = files["html"].read_text()
     assert "map.png" in html and "timeline.png" in html and "snapshot_0.png" in html
+    # tables in words, not the JSON keys; Table V beside the seeds'
+    assert "approach ratio" in html and "approach_ratio" not in html
+    assert "rooms reached" in html and "mentioned 1-2 times" in html and "0.57" in html
+    assert files["map"].read_bytes()[:4] == b"\x89PNG"
+
+
+def test_map_stays_legible_on_a_large_museum(museum, tmp_path) -> None:
+    from berenson.experiments.visit_tables import map_figure
+
+    small = map_figure(museum, trajectory=None, learned={}, taught={})
+    big_plan = type(museum)(**{**museum.__dict__, "outline": museum.outline * 5, "_cache": {}})
+    big = map_figure(big_plan, trajectory=None, learned={}, taught={})
+    # the figure keeps its size, so the labels keep their point size at any museum size
+    assert tuple(big.get_size_inches()) == tuple(small.get_size_inches())
+    ax = big.axes[0]
+    assert ax.get_legend() is not None and any(
+        t.get_text() == "start" for t in ax.get_legend().texts
+    )
+    names = {t.get_text() for t in ax.texts}
+    assert {a.name for a in museum.artworks} <= names and "west" in names
+    assert min(t.get_fontsize() for t in ax.texts) >= 7
 
 
 def _scenario(
