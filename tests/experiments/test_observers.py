@@ -64,7 +64,7 @@ def test_turning_away_soon_with_a_neutral_face_reads_as_disliking(museum) -> Non
     aid = museum.artworks[0].id
     t, xy, th, ex = _stay(museum, aid, expression="neutral", seconds=4.0, approach_from_m=2.0,
                           stay_m=2.0)  # fmt: skip
-    # 4 s at it (noticed after 3 s, shorter than the 5 s stay), then it faces away for 10 s
+    # 4 s at it (noticed after 2 s, shorter than the 5 s stay), then it faces away for 10 s
     a = museum.artwork(aid)
     t2 = np.arange(len(t), len(t) + 100) * 0.1
     xy2 = np.repeat(xy[-1:], 100, axis=0)
@@ -86,7 +86,7 @@ def test_what_observers_cannot_see_they_do_not_mark(museum) -> None:
     assert not ob.observe(museum, {aid: "positive"}, t_s=t, xy_m=xy, theta_rad=th, expression=ex,
                           params=p, **far).observations  # fmt: skip
     # watching only before the robot gets there
-    early = dict(kw, windows_s=np.array([[0.0, 2.0]]))
+    early = dict(kw, windows_s=np.array([[0.0, 1.0]]))
     assert not ob.observe(museum, {aid: "positive"}, t_s=t, xy_m=xy, theta_rad=th, expression=ex,
                           params=p, **early).observations  # fmt: skip
     # an artwork with no taught value is never marked

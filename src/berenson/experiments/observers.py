@@ -67,7 +67,7 @@ class ObserverParams:
     """
 
     n_observers: int = 20
-    watch_s: float = 60.0
+    watch_s: float = 120.0
     attentive_share: float = 0.5
     glance_share: float = 0.4
     glance_s: float = 3.0
@@ -78,7 +78,7 @@ class ObserverParams:
     near_m: float = 4.0
     fov_deg: float = 60.0
     gap_s: float = 1.0
-    notice_s: float = 3.0
+    notice_s: float = 2.0
     stay_s: float = 5.0
     approach_m: float = 0.5
     lead_s: float = 5.0

@@ -107,6 +107,32 @@ def _snapshot_image(snap: dict[str, Any]) -> np.ndarray:
     return np.concatenate([img, face], axis=1)
 
 
+#: Columns of ``timeline.csv`` (one row per 10 Hz motor tick: true pose, face, behaviour).
+TIMELINE_COLUMNS = ("t_s", "x_m", "y_m", "heading_rad", "expression", "phase", "linear_m_s",
+                    "angular_rad_s", "habituating")  # fmt: skip
+
+
+def write_timeline_csv(result: VisitResult, path: Path) -> Path:
+    """The visit's timeline as CSV, so that simulated observers (or people) can watch it again
+    (``observers.observe`` takes these columns)."""
+    import csv
+    import io
+
+    tl = result.timeline
+    n = len(tl["t_s"])
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(TIMELINE_COLUMNS)
+    for i in range(n):
+        w.writerow([
+            f"{tl['t_s'][i]:.2f}", f"{tl['x_m'][i]:.4f}", f"{tl['y_m'][i]:.4f}",
+            f"{tl['heading_rad'][i]:.5f}", EXPRESSIONS[int(tl["expression"][i])], tl["phase"][i],
+            f"{tl['linear_m_s'][i]:.4f}", f"{tl['angular_rad_s'][i]:.4f}", int(bool(tl["habituating"][i])),
+        ])  # fmt: skip
+    write_text(path, buf.getvalue())
+    return path
+
+
 def write_report(result: VisitResult, out_dir: str | Path) -> dict[str, Path]:
     """Write summary.json, map.png, timeline.png, snapshot_*.png and index.html under ``out_dir``."""
     out = Path(out_dir)
@@ -116,6 +142,7 @@ def write_report(result: VisitResult, out_dir: str | Path) -> dict[str, Path]:
         "timeline": out / "timeline.png",
     }
     write_json(files["summary"], result.summary)
+    files["timeline_csv"] = write_timeline_csv(result, out / "timeline.csv")
     from berenson.experiments.visit_tables import write_map
 
     write_map(result, files["map"])
