@@ -153,6 +153,28 @@ def test_report_files(result, tmp_path) -> None:
     assert "approach ratio" in html and "approach_ratio" not in html
     assert "rooms reached" in html and "mentioned 1-2 times" in html and "0.57" in html
     assert files["map"].read_bytes()[:4] == b"\x89PNG"
+    # the timeline the observers watch, again from the CSV: the same marks
+    import csv
+
+    from berenson.experiments.observers import observe, observe_visit
+
+    rows = list(csv.DictReader(files["timeline_csv"].read_text().splitlines()))
+    assert len(rows) == len(result.timeline["t_s"]) and rows[0]["expression"] in (
+        "neutral",
+        "joy",
+        "sadness",
+        "surprise",
+    )
+    col = {
+        k: np.array([r[k] for r in rows])
+        for k in ("t_s", "x_m", "y_m", "heading_rad", "expression")
+    }
+    again = observe(result.museum, result.taught, t_s=col["t_s"].astype(float),
+                    xy_m=np.stack([col["x_m"], col["y_m"]], 1).astype(float),
+                    theta_rad=col["heading_rad"].astype(float), expression=col["expression"], rng=1)  # fmt: skip
+    assert [o.artwork_id for o in again.observations] == [
+        o.artwork_id for o in observe_visit(result, rng=1).observations
+    ]
 
 
 def test_map_stays_legible_on_a_large_museum(museum, tmp_path) -> None:
