@@ -53,6 +53,25 @@ def test_visit_runs_and_reports_the_metrics(result) -> None:
     assert s["show_doubt"] is False and 0 <= s["doubt_frames"] <= s["agreement_frames"]
     if s["agreement_frames"] > s["doubt_frames"]:
         assert 0.0 <= s["expression_agreement_clear"] <= 1.0
+    # issue 13: rooms, neutral time, the ratio's meaning, the simulated visitors
+    assert s["rooms"] == ["west", "hall", "east"] and s["rooms_reached"] == ["west"]
+    assert s["rooms_reached_share"] == pytest.approx(1 / 3)
+    assert s["time_near_neutral_s"] >= 0 and "1.0 = no preference" in s["approach_ratio_definition"]
+    rd = s["readability"]
+    assert rd["params"]["n_observers"] == 20 and len(rd["positions_m"]) == 20
+    assert set(rd["per_object"]) == set(s["time_near_s"])
+    assert (
+        rd["right"] <= rd["observations"] == sum(d["mentioned"] for d in rd["per_object"].values())
+    )
+    assert s["brain_model"] == "nm" and s["habituation"] is True
+    assert {"x_m", "y_m"} <= set(result.timeline)
+    np.testing.assert_allclose(result.timeline["x_m"][0], result.museum.start.x_m)
+
+
+def test_rooms_reached_in_order(museum) -> None:
+    path = np.array([[30.0, 5.0], [3.0, 3.0], [3.0, 4.0]])
+    assert V.rooms_reached(museum, path) == ["west", "east"]
+    assert V.rooms_reached(museum, np.zeros((0, 2))) == []
 
 
 def test_same_seed_same_visit(museum, result) -> None:
@@ -110,6 +129,7 @@ def test_teaching_poses_centre_the_artwork(museum) -> None:
         ({"visit_s": 0}, "visit_s"),
         ({"fill_fraction": 1.5}, "fill_fraction"),
         ({"teach_distances_m": ()}, "teach_distances_m"),
+        ({"brain_model": "xm"}, "brain_model"),
     ],
 )
 def test_params_validated(kw: dict, field: str) -> None:
@@ -129,6 +149,49 @@ def test_report_files(result, tmp_path) -> None:
     assert summary["collisions"] == 0
     html = files["html"].read_text()
     assert "map.png" in html and "timeline.png" in html and "snapshot_0.png" in html
+    # tables in words, not the JSON keys; Table V beside the seeds'
+    assert "approach ratio" in html and "approach_ratio" not in html
+    assert "rooms reached" in html and "mentioned 1-2 times" in html and "0.57" in html
+    assert files["map"].read_bytes()[:4] == b"\x89PNG"
+    # the timeline the observers watch, again from the CSV: the same marks
+    import csv
+
+    from berenson.experiments.observers import observe, observe_visit
+
+    rows = list(csv.DictReader(files["timeline_csv"].read_text().splitlines()))
+    assert len(rows) == len(result.timeline["t_s"]) and rows[0]["expression"] in (
+        "neutral",
+        "joy",
+        "sadness",
+        "surprise",
+    )
+    col = {
+        k: np.array([r[k] for r in rows])
+        for k in ("t_s", "x_m", "y_m", "heading_rad", "expression")
+    }
+    again = observe(result.museum, result.taught, t_s=col["t_s"].astype(float),
+                    xy_m=np.stack([col["x_m"], col["y_m"]], 1).astype(float),
+                    theta_rad=col["heading_rad"].astype(float), expression=col["expression"], rng=1)  # fmt: skip
+    assert [o.artwork_id for o in again.observations] == [
+        o.artwork_id for o in observe_visit(result, rng=1).observations
+    ]
+
+
+def test_map_stays_legible_on_a_large_museum(museum, tmp_path) -> None:
+    from berenson.experiments.visit_tables import map_figure
+
+    small = map_figure(museum, trajectory=None, learned={}, taught={})
+    big_plan = type(museum)(**{**museum.__dict__, "outline": museum.outline * 5, "_cache": {}})
+    big = map_figure(big_plan, trajectory=None, learned={}, taught={})
+    # the figure keeps its size, so the labels keep their point size at any museum size
+    assert tuple(big.get_size_inches()) == tuple(small.get_size_inches())
+    ax = big.axes[0]
+    assert ax.get_legend() is not None and any(
+        t.get_text() == "start" for t in ax.get_legend().texts
+    )
+    names = {t.get_text() for t in ax.texts}
+    assert {a.name for a in museum.artworks} <= names and "west" in names
+    assert min(t.get_fontsize() for t in ax.texts) >= 7
 
 
 def _scenario(
@@ -181,14 +244,31 @@ def test_disliked_artwork_is_turned_from(museum) -> None:
 def test_summarise_visits_pools_frames_and_seconds() -> None:
     from berenson.experiments.visit import SEED_COLUMNS, summarise_visits
 
-    base = {k: 0 for k in SEED_COLUMNS[1:]}
+    def readability(few_right: int, few_obs: int, often_right: int, often_obs: int) -> dict:
+        def row(r: int, o: int) -> dict:
+            return {"objects": 1 if o else 0, "right": r, "observations": o,
+                    "rate": r / o if o else None}  # fmt: skip
+
+        return {"observations": few_obs + often_obs, "right": few_right + often_right,
+                "table5": {"few": row(few_right, few_obs), "often": row(often_right, often_obs)}}  # fmt: skip
+
+    base = {k: 0 for k in SEED_COLUMNS[1:]} | {"rooms_reached_share": 1.0}
     a = {**base, "approach_ratio": 11.0, "time_near_liked_s": 10.0, "time_near_disliked_s": 0.0,
          "expression_agreement": 0.9, "agreement_frames": 100, "collisions": 0, "distance_m": 5.0}  # fmt: skip
     b = {**base, "approach_ratio": 1.0, "time_near_liked_s": 0.0, "time_near_disliked_s": 0.0,
          "expression_agreement": 0.0, "agreement_frames": 10, "collisions": 1, "distance_m": 2.0}  # fmt: skip
     c = {**base, "approach_ratio": 0.5, "time_near_liked_s": 1.0, "time_near_disliked_s": 3.0,
          "expression_agreement": None, "agreement_frames": 0, "collisions": 0, "distance_m": 1.0}  # fmt: skip
+    a["readability"], b["readability"] = readability(1, 2, 5, 6), readability(0, 1, 3, 3)
+    c["readability"], c["rooms_reached_share"] = readability(0, 0, 0, 0), 1 / 3
     agg = summarise_visits([a, b, c], [7, 8, 9])
+    assert agg["visits_reaching_every_room"] == 2
+    assert agg["observations"] == 12 and agg["observations_right"] == 9
+    few, often = agg["table5"]["few"], agg["table5"]["often"]
+    assert (few["objects"], few["right"], few["observations"]) == (2, 1, 3)
+    assert few["rate"] == pytest.approx(1 / 3) and few["visits"] == 2
+    assert few["rate_mean"] == pytest.approx(0.25) and few["rate_min"] == 0.0
+    assert often["rate"] == pytest.approx(8 / 9) and often["rate_max"] == 1.0
     assert agg["expression_agreement_pooled"] == pytest.approx(90 / 110)
     assert agg["agreement_frames"] == 110
     assert agg["approach_ratio_pooled"] == pytest.approx((11.0 + 1) / (3.0 + 1))

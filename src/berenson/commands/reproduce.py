@@ -8,7 +8,8 @@ from berenson.commands._common import add_brain_options, seed_int
 
 HELP = (
     "reproduce a table or figure of the papers (recognition: Paladyn sec. 5, RO-MAN Fig. 8-9, "
-    "Table II; population: Paladyn Tables 1, 3, 4, Figs. 18-19; survey: RO-MAN Table IV)"
+    "Table II; population: Paladyn Tables 1-4, Figs. 16-19; survey: RO-MAN Table IV; "
+    "readability: RO-MAN Table V)"
 )
 
 
@@ -41,7 +42,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--test-per-object", type=int, default=100, help="test images per object (seeds: 100)"
     )
     p.add_argument("--model", choices=("pi", "pvi", "npvi", "nm", "om-valence", "om"), default="nm",
-                   help=argparse.SUPPRESS)  # fmt: skip
+                   help="population and readability entries: the brain's model (default nm; the "
+                        "recognition entries print every step)")  # fmt: skip
+    p.add_argument("--visits", type=int, default=8, metavar="N",
+                   help="readability: visits, seeds SEED..SEED+N-1 (default 8)")  # fmt: skip
+    p.add_argument("--minutes", type=float, default=None,
+                   help="readability: simulated minutes per visit (default: the demo's, 6)")  # fmt: skip
     p.add_argument("--quiet", action="store_true", help="no progress bars")
     add_brain_options(p)
 
@@ -70,6 +76,8 @@ def run(args: argparse.Namespace) -> int:
         return _run_population(args)
     if kind == "survey":
         return _run_survey(args)
+    if kind == "readability":
+        return _run_readability(args)
     if args.test_per_object < 1:
         raise BerensonError("--test-per-object must be >= 1")
     kinds = tuple(dict.fromkeys(args.kind or ("coil", "paintings")))
@@ -102,6 +110,7 @@ def _run_population(args: argparse.Namespace) -> int:
     from berenson.errors import BerensonError
     from berenson.experiments.population_report import format_number
     from berenson.experiments.reproduce import (
+        FIRST_TEST_ENTRIES,
         population_tables,
         run_population_entry,
         write_population_entry,
@@ -118,7 +127,8 @@ def _run_population(args: argparse.Namespace) -> int:
     summary, folder = run_population_entry(kind=kinds.pop(), out_dir=out,
                                            data_dir=Path(args.data) if args.data else None,
                                            seed=args.seed, workers=args.workers,
-                                           progress=not args.quiet)  # fmt: skip
+                                           progress=not args.quiet,
+                                           first_test=args.entry in FIRST_TEST_ENTRIES)  # fmt: skip
     console = Console()
     for title, header, rows in population_tables(args.entry, summary):
         t = Table(title=f"{args.entry}: {title}")
@@ -155,12 +165,19 @@ def _no_recognition_options(args: argparse.Namespace, kind: str) -> None:
             )
     if kind == "survey" and (args.kind or args.data or args.workers != 1 or args.seed != 0):
         raise BerensonError("the survey entry takes only --out (it analyses the seed's answers)")
+    if kind == "readability" and (args.kind or args.data or args.workers != 1):
+        raise BerensonError(
+            "the readability entry takes --seed, --visits, --minutes, --model and --out"
+        )
+    if kind != "readability" and (args.visits != 8 or args.minutes is not None):
+        raise BerensonError("--visits and --minutes are options of the readability entry")
 
 
 def _short(column: str) -> str:
     """A console-width column name (the CSV and markdown keep the long ones)."""
-    if column.endswith(" (seed, 106 img)"):
-        return "seed " + column.removesuffix(" (seed, 106 img)")
+    for n in ("106", "18"):
+        if column.endswith(f" (seed, {n} img)"):
+            return "seed " + column.removesuffix(f" (seed, {n} img)")
     return column.removesuffix(" (ours)").replace(" robots after T1", " after T1")
 
 
@@ -173,4 +190,51 @@ def _run_survey(args: argparse.Namespace) -> int:
     _, md = run_survey_entry(args.entry, out)
     print(md, end="")
     print(f"report: {out / (args.entry + '.md')}, {out / (args.entry + '.json')}")
+    return 0
+
+
+def _run_readability(args: argparse.Namespace) -> int:
+    import math
+    from pathlib import Path
+
+    from rich.console import Console
+    from rich.table import Table
+
+    from berenson.errors import BerensonError
+    from berenson.experiments.readability import (
+        TABLE5_HEADER,
+        run_table5,
+        table5_rows,
+        write_table5,
+    )
+    from berenson.experiments.reproduce import ENTRIES
+    from berenson.experiments.visit import VisitParams
+
+    if not 1 <= args.visits <= 1000:
+        raise BerensonError(f"must be in [1, 1000], got {args.visits}", path="--visits")
+    params = VisitParams(brain_model=args.model)
+    if args.minutes is not None:
+        if not (math.isfinite(args.minutes) and 0 < args.minutes <= 600):
+            raise BerensonError(f"must be in (0, 600], got {args.minutes:g}", path="--minutes")
+        params = VisitParams(visit_s=args.minutes * 60.0, brain_model=args.model)
+    console = Console()
+    err = Console(stderr=True)
+    seeds = [args.seed + k for k in range(args.visits)]
+
+    def progress(done: int, total: int) -> None:
+        if not args.quiet:
+            err.print(f"visit {done} of {total} done")
+
+    result = run_table5(params, seeds, progress=progress)
+    t = Table(
+        title=f"{args.entry}: {args.visits} visits of {params.visit_s:.0f} s, simulated visitors"
+    )
+    for col in TABLE5_HEADER:
+        t.add_column(col, justify="left" if col == "objects" else "right")
+    for row in table5_rows(result):
+        t.add_row(*row)
+    console.print(t)
+    out = Path(args.out)
+    files = write_table5(result, out, entry=args.entry, title=ENTRIES[args.entry])
+    console.print(f"report: {files['md']}, {files['json']}")
     return 0
