@@ -303,8 +303,9 @@ class Brain:
             ambiguous = ok & rival & (e2 != ei)
         else:
             ambiguous = np.zeros(len(ei), dtype=bool)
-        lx = np.argmax(self.theta_lx.weights_[np.clip(neurons, 0, None)], axis=1)
-        ly = np.argmax(self.theta_ly.weights_[np.clip(neurons, 0, None)], axis=1)
+        j = np.maximum(neurons, 0)
+        lx = np.argmax(self.theta_lx.weights_[j], axis=1)
+        ly = np.argmax(self.theta_ly.weights_[j], axis=1)
         w = self.params.where
         dx = self.code_x.to_index(views.points[:, 0]) if len(views) else np.zeros(0)
         dy = self.code_y.to_index(views.points[:, 1]) if len(views) else np.zeros(0)

@@ -88,7 +88,7 @@ class LMS:
         """
         idx = np.asarray(index, dtype=np.int64)
         act = np.asarray(activity, dtype=float)
-        out = self.weights_[np.clip(idx, 0, None)] * act[:, None]
+        out = self.weights_[np.maximum(idx, 0)] * act[:, None]
         out[idx < 0] = 0.0
         return out
 

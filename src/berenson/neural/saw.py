@@ -205,7 +205,9 @@ class SAW:
             _quantise(x), self._w8[: self.n_used_], cv2.CV_32S, normType=cv2.NORM_L1, K=kk
         )
         cand = idx.astype(np.int64)  # (k, kk)
-        nets = 1.0 - np.abs(self.weights_[cand] - x[:, None, :]).mean(axis=2, dtype=np.float64)
+        diff = np.subtract(self.weights_[cand], x[:, None, :])
+        # = 1 - mean |w - x| (ndarray.mean is this float64 sum over n, without its overhead)
+        nets = 1.0 - np.add.reduce(np.abs(diff, out=diff), axis=2, dtype=np.float64) / x.shape[1]
         order = nets - 1e-12 * cand  # ties: lowest index
         best = np.argmax(order, axis=1)
         rows = np.arange(k)
@@ -348,4 +350,9 @@ class SAW:
 
 
 def _quantise(x: np.ndarray) -> np.ndarray:
-    return np.clip(np.rint(np.asarray(x) * 255.0), 0, 255).astype(np.uint8)
+    y = np.multiply(np.asarray(x), 255.0)
+    np.rint(y, out=y)
+    # np.clip's Python wrapper costs more than the work on a frame's 15 views
+    np.maximum(y, 0, out=y)
+    np.minimum(y, 255, out=y)
+    return y.astype(np.uint8)

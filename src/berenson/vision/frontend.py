@@ -164,11 +164,13 @@ class FrontEnd:
         """Sobel gradient magnitude of a float32 frame."""
         gx = cv2.Sobel(frame, cv2.CV_32F, 1, 0, ksize=3)
         gy = cv2.Sobel(frame, cv2.CV_32F, 0, 1, ksize=3)
-        # not cv2.magnitude: its SIMD path gives results that depend on memory alignment
-        np.multiply(gx, gx, out=gx)
-        np.multiply(gy, gy, out=gy)
-        np.add(gx, gy, out=gx)
-        return np.sqrt(gx, out=gx)
+        # not cv2.magnitude: its SIMD path gives results that depend on memory alignment.
+        # Elementwise multiply, add and sqrt are exact IEEE operations (same bits as numpy's),
+        # without numpy's per-call overhead.
+        cv2.multiply(gx, gx, dst=gx)
+        cv2.multiply(gy, gy, dst=gy)
+        cv2.add(gx, gy, dst=gx)
+        return cv2.sqrt(gx, dst=gx)
 
     def saliency(self, grad: np.ndarray) -> np.ndarray:
         """DoG of the gradient image (centre sigma1 minus surround sigma2), rectified."""
@@ -179,8 +181,8 @@ class FrontEnd:
         s = cv2.GaussianBlur(
             grad, _ksize(p.dog_sigma2_px), p.dog_sigma2_px, borderType=cv2.BORDER_REFLECT
         )
-        np.subtract(c, s, out=c)
-        return np.maximum(c, 0.0, out=c)
+        dog = cv2.subtract(c, s, dst=c)  # centre minus surround
+        return _rectify(dog)
 
     def focus_points(
         self, sal: np.ndarray, n: int, *, central_only: bool = False
@@ -217,12 +219,14 @@ class FrontEnd:
             else:
                 top = np.arange(len(vals))
             order = top[np.argsort(-vals[top], kind="stable")]  # decreasing; ties in raster order
-            chosen = _greedy(xs_i[order].astype(float), ys_i[order].astype(float), r, n)
+            chosen = _greedy(xs_i[order], ys_i[order], r, n)
             if len(chosen) >= n or len(top) == len(vals):
                 break
             m *= 4
         idx = order[chosen]
-        pts = np.stack([xs_i[idx].astype(float), ys_i[idx].astype(float)], axis=1)
+        pts = np.empty((len(idx), 2))
+        pts[:, 0] = xs_i[idx]
+        pts[:, 1] = ys_i[idx]
         return pts, vals[idx]
 
     def local_views(self, source: np.ndarray, points: np.ndarray) -> np.ndarray:
@@ -234,16 +238,24 @@ class FrontEnd:
         k = len(points)
         if k == 0:
             return np.zeros((0, p.n_view), dtype=np.float32)
-        dx, dy = self._offsets
-        mapx = (points[:, 0:1].astype(np.float32) + dx[None, :]).astype(np.float32)
-        mapy = (points[:, 1:2].astype(np.float32) + dy[None, :]).astype(np.float32)
+        mapx, mapy = self.sampling_maps(points)
         src = cv2.GaussianBlur(source, (0, 0), p.view_blur_px) if p.view_blur_px > 0 else source
         border = cv2.BORDER_REFLECT if p.view_border == "reflect" else cv2.BORDER_CONSTANT
+        # every view in one remap: row i of the maps is view i's 400 sampling positions
         v = cv2.remap(src, mapx, mapy, cv2.INTER_LINEAR, borderMode=border, borderValue=0)
+        v = v.astype(np.float32, copy=False)
         lo = v.min(axis=1, keepdims=True)
-        hi = v.max(axis=1, keepdims=True)
-        span = np.where(hi - lo > 1e-6, hi - lo, 1.0)
-        return ((v - lo) / span).astype(np.float32)
+        span = v.max(axis=1, keepdims=True)
+        np.subtract(span, lo, out=span)
+        span[span <= 1e-6] = 1.0
+        np.subtract(v, lo, out=v)
+        return np.divide(v, span, out=v)
+
+    def sampling_maps(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """float32 ``(k, N)`` x and y maps of :func:`cv2.remap` for the views around ``points``."""
+        dx, dy = self._offsets
+        pts = points.astype(np.float32)
+        return np.add(pts[:, 0:1], dx[None, :]), np.add(pts[:, 1:2], dy[None, :])
 
     def extract(
         self, image: np.ndarray, *, n_points: int | None = None, learning: bool = False
@@ -293,6 +305,12 @@ def _greedy(xs: np.ndarray, ys: np.ndarray, r: float, n: int) -> np.ndarray:
         chosen.append(i)
         alive &= ~int.from_bytes(rows[i * w : (i + 1) * w], "little")
     return np.asarray(chosen, dtype=np.int64)
+
+
+def _rectify(a: np.ndarray) -> np.ndarray:
+    """``max(a, 0)`` in place (one OpenCV pass; the same values as ``np.maximum``)."""
+    cv2.threshold(a, 0.0, 0.0, cv2.THRESH_TOZERO, dst=a)
+    return a
 
 
 def _ksize(sigma: float) -> tuple[int, int]:
