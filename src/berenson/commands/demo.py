@@ -46,6 +46,14 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--repeat", type=int, default=1, metavar="N",
         help="visit N times with seeds SEED..SEED+N-1 (reports in DIR/seed_K, pooled in DIR/seeds.html)",
     )  # fmt: skip
+    p.add_argument(
+        "--workers", type=int, default=1, metavar="K",
+        help="with --repeat: run the visits on K local processes (same results; a rerun resumes)",
+    )  # fmt: skip
+    p.add_argument(
+        "--scheduler", metavar="tcp://HOST:PORT", default=None,
+        help="with --repeat: run the visits on this Dask cluster",
+    )  # fmt: skip
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -80,8 +88,11 @@ def run(args: argparse.Namespace) -> int:
     seeds = [args.seed + k for k in range(args.repeat)]
     quiet = args.quiet or not console.is_terminal
     summaries = []
-    with _progress(console, quiet, params.visit_s * len(seeds)) as update:
-        for k, seed in enumerate(seeds):
+    parallel = len(seeds) > 1 and (args.workers != 1 or args.scheduler is not None)
+    if parallel:
+        summaries = _run_parallel(args, params, museum, seeds, quiet)
+    with _progress(console, quiet or parallel, params.visit_s * len(seeds)) as update:
+        for k, seed in enumerate([] if parallel else seeds):
             out = Path(args.out) if len(seeds) == 1 else Path(args.out) / f"seed_{seed}"
             result = run_visit(params, museum=museum, rng=seed, head_port=args.head_port, warn=warn,
                                progress=lambda t, k=k: update(k * params.visit_s + t))  # fmt: skip
@@ -90,11 +101,7 @@ def run(args: argparse.Namespace) -> int:
             if len(seeds) == 1:
                 _print_visit(result, files)
             else:
-                s = result.summary
-                agree = s["expression_agreement"]
-                print(f"seed {seed}: approach ratio {s['approach_ratio']:.2f} (liked {s['time_near_liked_s']:.0f} s, "
-                      f"disliked {s['time_near_disliked_s']:.0f} s), face {'n/a' if agree is None else f'{100 * agree:.0f} %'} "
-                      f"of {s['agreement_frames']} frames, {s['collisions']} collisions")  # fmt: skip
+                print(_seed_line(seed, result.summary))
     if len(seeds) > 1:
         agg = summarise_visits(summaries, seeds)
         files = write_seeds_report(agg, args.out)
@@ -108,6 +115,30 @@ def run(args: argparse.Namespace) -> int:
                               agg["expression_agreement_clear_pooled"], digits=1))  # fmt: skip
         print(f"  report: {files['html']}  summary: {files['json']}")
     return 0
+
+
+def _run_parallel(args: argparse.Namespace, params, museum, seeds: list[int], quiet: bool) -> list:
+    """The visits on local processes or Dask (experiments.visit_parallel): summaries in seed order."""
+    from berenson.experiments.visit_parallel import run_visits
+
+    if args.workers < 1:
+        raise BerensonError(f"must be >= 1, got {args.workers}", path="--workers")
+    if args.head_port is not None:
+        raise BerensonError(
+            "parallel visits drive no real head; drop --workers/--scheduler", path="--head-port"
+        )
+    summaries = run_visits(params, seeds, args.out, museum=museum, workers=args.workers,
+                           scheduler=args.scheduler, progress=not quiet)  # fmt: skip
+    for seed, s in zip(seeds, summaries, strict=True):
+        print(_seed_line(seed, s))
+    return summaries
+
+
+def _seed_line(seed: int, s: dict) -> str:
+    agree = s["expression_agreement"]
+    return (f"seed {seed}: approach ratio {s['approach_ratio']:.2f} (liked {s['time_near_liked_s']:.0f} s, "
+            f"disliked {s['time_near_disliked_s']:.0f} s), face {'n/a' if agree is None else f'{100 * agree:.0f} %'} "
+            f"of {s['agreement_frames']} frames, {s['collisions']} collisions")  # fmt: skip
 
 
 def _motor_params(without: list[str]):
