@@ -591,7 +591,10 @@ def _die_with_parent() -> None:
 
 def _init_worker(study: Study | None) -> None:
     global _WORKER_STUDY  # one study per worker process, set once by the pool initializer
+    from berenson.experiments.workers import tune_worker
+
     _die_with_parent()
+    tune_worker()
     _WORKER_STUDY = study
 
 
@@ -601,12 +604,22 @@ def _pool_task(plan: RobotPlan) -> dict[str, Any]:
 
 
 def _dask_task(study: Study, plan: RobotPlan, *parts: dict) -> dict[str, Any]:
+    from berenson.experiments.workers import tune_worker
+
+    tune_worker()
     # The shared views arrive as chunks computed on the workers (Dask moves each chunk to a
     # worker once, worker to worker); install the ones this process has not seen yet.
     for part in parts:
         if part and next(iter(part)) not in _PRELOADED:
             _PRELOADED.update(part)
     return run_robot(study, plan)
+
+
+def _dask_views(keys: Sequence[tuple[str, Any, int | None, bool]]) -> dict:
+    from berenson.experiments.workers import tune_worker
+
+    tune_worker()
+    return compute_views(keys)
 
 
 def _serial(study: Study, todo: Sequence[RobotPlan]) -> Iterator[tuple[RobotPlan, dict]]:
@@ -693,7 +706,7 @@ def _dask(
         fe = _brain_frontend(study) if todo else None
         if fe is not None:
             keys = needed_views(study, todo, fe)
-            parts = client.map(compute_views, _view_chunks(keys, 2 * n_workers), pure=False)
+            parts = client.map(_dask_views, _view_chunks(keys, 2 * n_workers), pure=False)
         # The images are checked on the cluster (which is what reads them), before any robot:
         # each robot task waits for every check.
         for refs, where in check_refs if todo else ():

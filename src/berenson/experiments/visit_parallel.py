@@ -23,6 +23,7 @@ from typing import Any
 from berenson.errors import BerensonError
 from berenson.experiments.population import _die_with_parent, _one_cv2_thread, _probe
 from berenson.experiments.visit import VisitParams
+from berenson.experiments.workers import tune_worker
 from berenson.io import atomic_open, write_json
 
 MANIFEST = "visits.json"
@@ -99,6 +100,7 @@ _WORKER: tuple[VisitParams, Any] | None = None
 def _init_worker(params: VisitParams, museum: Any) -> None:
     global _WORKER  # one run per worker process, set once by the pool initializer
     _die_with_parent()
+    tune_worker()
     _WORKER = (params, museum)
 
 
@@ -108,6 +110,7 @@ def _pool_task(seed: int) -> tuple[int, dict[str, bytes]]:
 
 
 def _dask_task(params: VisitParams, museum: Any, seed: int) -> tuple[int, dict[str, bytes]]:
+    tune_worker()
     return seed, visit_files(params, museum, seed)
 
 
@@ -217,7 +220,7 @@ def run_visits(
     elif workers > 1 and len(todo) > 1:
         it = _processes(params, museum, todo, workers)
     else:
-        it = (_dask_task(params, museum, s) for s in todo)
+        it = ((s, visit_files(params, museum, s)) for s in todo)
     from berenson.progress import track
 
     for seed, files in track(it, "visits", total=len(todo), enabled=progress):
