@@ -23,6 +23,7 @@ AREAS = [
     "berenson.bench.loop",
     "berenson.bench.population",
     "berenson.bench.scenes",
+    "berenson.bench.visits",
 ]
 
 

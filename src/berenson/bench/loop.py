@@ -109,6 +109,9 @@ def _bench_loop(quick: bool, museum, visit_s: float) -> dict[str, float | int | 
     out["realtime_factor_ceiling_with_camera"] = round(
         1.0 / (15.0 * (1.0 / floor + cam_s) + 10.0 * motor_s), 1
     )
+    out["realtime_factor_vs_ceiling_with_camera"] = round(
+        out["realtime_factor"] / out["realtime_factor_ceiling_with_camera"], 3
+    )
     base = _baseline_s()
     out["baseline_s"] = round(base, 4)
     out["motor_tick_vs_baseline"] = round((tick_cpu / n) / base, 4)

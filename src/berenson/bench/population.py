@@ -131,5 +131,8 @@ def bench_population(quick: bool) -> dict[str, float | int | str]:
     out["dask_2_workers_s"] = round(times[2], 2)
     out["dask_speedup_1_to_2"] = round(times[1] / times[2], 2)
     out["machine_two_process_speedup"] = round(machine_two_process_speedup(4 if quick else 20), 2)
+    out["dask_speedup_vs_machine"] = round(
+        out["dask_speedup_1_to_2"] / out["machine_two_process_speedup"], 3
+    )
     out["dask_workers"] = "threads" if quick else "processes"
     return out

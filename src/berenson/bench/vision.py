@@ -151,6 +151,8 @@ def bench_vision(quick: bool) -> dict[str, float | int | str]:
         "what_where_share_of_frame": 1.0 - fps / fe_fps if fe_fps > 0 else 0.0,
         "opencv_floor_frames_per_s": floor_fps,
         "opencv_share_of_frame": fps / floor_fps if floor_fps > 0 else 0.0,
+        "frames_per_s_per_core": fps,  # one OpenCV thread, one core
+        "frames_per_s_per_core_all_cores": fps_all / max(threads, 1),
         "saw_learn_per_s": saw_rate,
         "saw_neurons_after_learning": saw.n_used,
         "saw_learn_views": n_views,

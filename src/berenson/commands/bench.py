@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 
 HELP = "time the per-frame loop, SAW learning, the world and the closed loop"
 
@@ -12,6 +13,14 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--only", metavar="NAME", action="append", help="run only these benchmarks")
     p.add_argument("--quick", action="store_true", help="shorter runs (for tests)")
     p.add_argument("--list", action="store_true", help="list the benchmarks and exit")
+
+
+def _load() -> list[float] | None:
+    """1, 5 and 15 minute load averages (timings on a shared machine mean little without)."""
+    try:
+        return [round(x, 2) for x in os.getloadavg()]
+    except OSError:
+        return None
 
 
 def run(args: argparse.Namespace) -> int:
@@ -35,14 +44,16 @@ def run(args: argparse.Namespace) -> int:
         raise BerensonError(f"unknown benchmark(s) {', '.join(unknown)}; see --list")
     console = Console(stderr=True)
     results: dict[str, object] = {
-        "machine": {"python": platform.python_version(), "platform": platform.platform()},
-    }
+        "machine": {"python": platform.python_version(), "platform": platform.platform(),
+                    "cpus": os.cpu_count(), "load_average_start": _load()},
+    }  # fmt: skip
     flat: dict[str, object] = {}
     for name in names:
         with console.status(f"bench {name}"):
             figures = benches[name](args.quick)
         results[name] = figures
         flat.update(figures)
+    results["machine"]["load_average_end"] = _load()  # type: ignore[index]
     results.update(flat)  # top-level keys such as frames_per_s for machines
     table = Table(title="berenson bench")
     table.add_column("benchmark")
