@@ -50,7 +50,7 @@ def main(argv: list[str] | None = None) -> int:
             processes=True,
             memory_limit=args.memory_limit,
             host="127.0.0.1",
-            dashboard_address=None,
+            dashboard_address="127.0.0.1:0",  # None still binds 8787 for /metrics
             silence_logs=logging.CRITICAL,
         ) as cluster,
         distributed.Client(cluster) as client,

@@ -118,25 +118,33 @@ def _processes(
     params: VisitParams, museum: Any, todo: Sequence[int], workers: int
 ) -> Iterator[tuple[int, dict[str, bytes]]]:
     import multiprocessing as mp
-    from concurrent.futures import ProcessPoolExecutor, as_completed
-    from concurrent.futures.process import BrokenProcessPool
+    from concurrent.futures import ProcessPoolExecutor
 
     ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else None
-    with _one_cv2_thread(), ProcessPoolExecutor(
-        max_workers=min(workers, len(todo)), mp_context=ctx,
-        initializer=_init_worker, initargs=(params, museum),
-    ) as pool:  # fmt: skip
+    # Fork the workers now, before a progress bar starts its thread, with one OpenCV thread
+    # for the children to inherit.
+    with _one_cv2_thread():
+        pool = ProcessPoolExecutor(
+            max_workers=min(workers, len(todo)), mp_context=ctx,
+            initializer=_init_worker, initargs=(params, museum),
+        )  # fmt: skip
         futs = [pool.submit(_pool_task, s) for s in todo]
-        try:
-            for f in as_completed(futs):
-                yield f.result()
-        except BrokenProcessPool:
-            raise BerensonError(
-                "a worker process died; finished visits are saved, rerun to resume"
-            ) from None
-        finally:
-            for f in futs:
-                f.cancel()
+    return _drain(pool, futs)
+
+
+def _drain(pool: Any, futs: list) -> Iterator[tuple[int, dict[str, bytes]]]:
+    from concurrent.futures import as_completed
+    from concurrent.futures.process import BrokenProcessPool
+
+    try:
+        for f in as_completed(futs):
+            yield f.result()
+    except BrokenProcessPool:
+        raise BerensonError(
+            "a worker process died; finished visits are saved, rerun to resume"
+        ) from None
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
 
 
 def _dask(
