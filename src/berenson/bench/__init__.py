@@ -24,6 +24,7 @@ AREAS = [
     "berenson.bench.population",
     "berenson.bench.scenes",
     "berenson.bench.live",
+    "berenson.bench.visits",
 ]
 
 

@@ -64,6 +64,14 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )  # fmt: skip
     p.add_argument("--force", action="store_true",
                    help="write into a non-empty --out folder (replacing only the demo's files)")  # fmt: skip
+    p.add_argument(
+        "--workers", type=int, default=1, metavar="K",
+        help="with --repeat: run the visits on K local processes (same results; a rerun resumes)",
+    )  # fmt: skip
+    p.add_argument(
+        "--scheduler", metavar="tcp://HOST:PORT", default=None,
+        help="with --repeat: run the visits on this Dask cluster",
+    )  # fmt: skip
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument(
         "--live", action="store_true",
@@ -124,8 +132,11 @@ def run(args: argparse.Namespace) -> int:
 
     quiet = args.quiet or not console.is_terminal
     summaries = []
-    with _progress(console, quiet, params.visit_s * len(seeds)) as update:
-        for k, seed in enumerate(seeds):
+    parallel = len(seeds) > 1 and (args.workers != 1 or args.scheduler is not None)
+    if parallel:
+        summaries = _run_parallel(args, params, museum, seeds, quiet)
+    with _progress(console, quiet or parallel, params.visit_s * len(seeds)) as update:
+        for k, seed in enumerate([] if parallel else seeds):
             out = Path(args.out) if len(seeds) == 1 else Path(args.out) / f"seed_{seed}"
             with VisitSession(
                 live=args.live, video=not args.no_video, host=args.host, port=args.port
@@ -158,6 +169,25 @@ def run(args: argparse.Namespace) -> int:
                               agg["expression_agreement_clear_pooled"], digits=1))  # fmt: skip
         print(f"  report: {files['html']}  summary: {files['json']}")
     return 0
+
+
+def _run_parallel(args: argparse.Namespace, params, museum, seeds: list[int], quiet: bool) -> list:
+    """The visits on local processes or Dask (experiments.visit_parallel): summaries in seed order."""
+    from berenson.experiments.visit_parallel import run_visits
+
+    if args.workers < 1:
+        raise BerensonError(f"must be >= 1, got {args.workers}", path="--workers")
+    if args.head_port is not None:
+        raise BerensonError(
+            "parallel visits drive no real head; drop --workers/--scheduler", path="--head-port"
+        )
+    summaries = run_visits(params, seeds, args.out, museum=museum, workers=args.workers,
+                           scheduler=args.scheduler, progress=not quiet)  # fmt: skip
+    from berenson.experiments.visit_text import seed_line
+
+    for seed, s in zip(seeds, summaries, strict=True):
+        print(seed_line(seed, s), flush=True)
+    return summaries
 
 
 def _motor_params(without: list[str]):
