@@ -27,6 +27,8 @@ COMMANDS = [
     "demo",
     "population",
     "survey",
+    "imitation",
+    "faces",
     "bench",
 ]
 

@@ -47,6 +47,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="visit N times with seeds SEED..SEED+N-1 (reports in DIR/seed_K, pooled in DIR/seeds.html)",
     )  # fmt: skip
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    from berenson.social.cli import add_teacher_options
+
+    add_teacher_options(p)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -79,12 +82,16 @@ def run(args: argparse.Namespace) -> int:
         raise BerensonError(f"must be in [1, 1000], got {args.repeat}", path="--repeat")
     seeds = [args.seed + k for k in range(args.repeat)]
     quiet = args.quiet or not console.is_terminal
+    from berenson.social.cli import teacher_factory
+
+    make_teacher = teacher_factory(args)
     summaries = []
     with _progress(console, quiet, params.visit_s * len(seeds)) as update:
         for k, seed in enumerate(seeds):
             out = Path(args.out) if len(seeds) == 1 else Path(args.out) / f"seed_{seed}"
             result = run_visit(params, museum=museum, rng=seed, head_port=args.head_port, warn=warn,
-                               progress=lambda t, k=k: update(k * params.visit_s + t))  # fmt: skip
+                               progress=lambda t, k=k: update(k * params.visit_s + t),
+                               teacher=make_teacher(seed))  # fmt: skip
             files = write_report(result, out)
             summaries.append(result.summary)
             if len(seeds) == 1:
@@ -157,6 +164,10 @@ def _print_visit(result, files: dict) -> None:
         f"face {'n/a' if learned is None else f'{100 * learned:.0f} %'}, "
         f"approach ratio {s['approach_ratio_learned']:.2f}"
     )
+    if s.get("teacher") == "face":
+        right = s["face_readings_right"]
+        print(f"  taught by faces: the robot read {100 * right:.0f} % of {s['face_readings']} expressions as meant "
+              f"(visitors {', '.join(s['face_visitors'])})")  # fmt: skip
     if s.get("show_doubt"):
         print(_doubt_line(s["doubt_frames"], s["expression_agreement_doubtful"],
                           s["expression_agreement_clear"], digits=0))  # fmt: skip

@@ -218,6 +218,7 @@ def run_visit(
     progress: Callable[[float], None] | None = None,
     start: Pose | None = None,
     judgements: dict[str, str] | None = None,
+    teacher: Any = None,
 ) -> VisitResult:
     """Teach, then visit; return the metrics and the records for the report.
 
@@ -225,6 +226,9 @@ def run_visit(
     port; when it is missing or lost, ``warn`` gets one line and the simulated head goes on.
     ``progress`` is called with the simulated time now and then. ``start`` overrides the
     museum's start pose; ``judgements`` (artwork id -> value) replaces the visitors' ones.
+    ``teacher`` None is the two-button mouse (the judgements teach); a
+    :class:`berenson.social.teacher.FaceTeacher` reads each visitor's face instead and its
+    readings teach (the metrics stay against what the visitors meant).
     """
     from berenson.brain import Brain, BrainParams
     from berenson.world.museum import default_museum
@@ -241,7 +245,8 @@ def run_visit(
     if judgements is None:
         judgements = teaching_judgements(museum, g_judge)
     brain = Brain(BrainParams(model="nm"), labels=LABELS)
-    n_views = teach(brain, museum, judgements, params, g_teach)
+    signal = judgements if teacher is None else teacher.readings(judgements)
+    n_views = teach(brain, museum, signal, params, g_teach)
     learned = learned_values(brain, museum, g_learned)
     t_teach = time.perf_counter() - t_wall
 
@@ -403,6 +408,7 @@ def run_visit(
         "behaviours_off": _behaviours_off(params.motor),
         "taught_views": n_views,
         "taught": judgements,
+        **({"teacher": "mouse"} if teacher is None else {**teacher.summary(), "face_read": signal}),
         "learned": learned,
         "learned_agrees_with_taught": float(
             np.mean([learned[a] == v for a, v in judgements.items()])

@@ -200,7 +200,9 @@ class ISP:
                 arrays = {k: z[k] for k in z.files}
         except ValueError as exc:
             if "pickle" in str(exc).lower():
-                raise BerensonError("carries pickled objects; refusing to load it", path=p) from None
+                raise BerensonError(
+                    "carries pickled objects; refusing to load it", path=p
+                ) from None
             raise BerensonError(f"not a fer file ({exc})", path=p) from None
         except (zipfile.BadZipFile, zlib.error, EOFError, OSError) as exc:
             raise BerensonError(f"truncated or not a fer file ({exc})", path=p) from None
