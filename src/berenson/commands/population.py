@@ -63,6 +63,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="run once per value of a protocol field (e.g. eps1_t2=0.3,0.6,0.9); "
                         "each in --out/FIELD=V, a summary in --out/sweep.csv")  # fmt: skip
     r.add_argument("--quiet", action="store_true", help="no progress bar")
+    from berenson.social.cli import add_teacher_options
+
+    add_teacher_options(p)
 
 
 def _study(args: argparse.Namespace):
@@ -138,6 +141,10 @@ def run(args: argparse.Namespace) -> int:
         runs = [
             (name, v, pv, folder) for v, pv, folder in pop.sweep_plan(params, name, values, out)
         ]
+    from berenson.social.cli import teacher_factory
+    from berenson.social.teacher import population_teacher
+
+    face = teacher_factory(args)(args.seed)
     summaries = []
     for name, value, pv, folder in runs:
         if folder is not None and args.fresh:
@@ -153,9 +160,11 @@ def run(args: argparse.Namespace) -> int:
             scheduler=args.scheduler,
             max_retries=args.retries,
             progress=not args.quiet,
+            t2_teacher=None if face is None else population_teacher(face),
         )
         summary = pop.analyse(result)
         summary["seed"] = args.seed
+        summary.update({"teacher": "mouse"} if face is None else face.summary())
         if folder is not None:
             write_report(summary, pop.iteration_matrices(result), folder)
         if name:
@@ -210,6 +219,9 @@ def _print(s: dict, result) -> None:
         f"P1 keeps {100 * s['p1_same_answer_fraction']:.1f} % of its answers from P "
         f"({s['p1_robots_unchanged']} of {n_p1} robots unchanged)"
     )
+    if s.get("teacher") == "face":
+        print(f"taught by faces: {100 * s['face_readings_right']:.1f} % of {s['face_readings']} "
+              "museum expressions read as meant")  # fmt: skip
     lab = s["lab_recognition"]
     if lab["before"] is not None:
         print(

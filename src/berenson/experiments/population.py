@@ -14,6 +14,7 @@ without redoing finished robots.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import functools
 import hashlib
 import importlib
@@ -168,6 +169,9 @@ class Study:
     labels: tuple[str, ...]
     lab_check: tuple[int, ...]
     fingerprint: str
+    #: (robot index, value of each T2 image) where a teacher other than the database's labels
+    #: (the face teacher, berenson.social) taught that robot's T2; empty: the labels teach
+    t2_labels: tuple[tuple[int, tuple[str, ...]], ...] = ()
 
 
 @dataclass
@@ -516,8 +520,10 @@ def run_robot(study: Study, plan: RobotPlan) -> dict[str, Any]:
         rec["lab_before"] = recognition_rate(robot, check)
     rec["iterations_t1"] = goal_iterations(robot, study.data.tests, n_points=p.n_points)
     t2_db = lab if plan.role == "P1" else museum
-    for i in plan.t2:
-        _learn(robot, t2_db[i], p.eps1_t2, pass_eps=pass_eps)
+    taught = dict(study.t2_labels).get(plan.index)
+    for k, i in enumerate(plan.t2):
+        s = t2_db[i] if taught is None else dataclasses.replace(t2_db[i], label=taught[k])
+        _learn(robot, s, p.eps1_t2, pass_eps=pass_eps)
     if p.checks:
         rec["t2_after"] = recognition_rate(robot, [t2_db[i] for i in plan.t2])
         rec["lab_after"] = recognition_rate(robot, check)
@@ -811,6 +817,7 @@ def run_population(
     max_retries: int = 2,
     progress: bool = False,
     check_files: bool = True,
+    t2_teacher: Callable[[Study, Sequence[RobotPlan]], dict[int, tuple[str, ...]]] | None = None,
 ) -> PopulationResult:
     """Run the whole study; robots run in parallel and are saved as each finishes.
 
@@ -832,11 +839,18 @@ def run_population(
         ``workers`` is ignored.
     max_retries
         How many times a robot is retried when its worker dies.
+    t2_teacher
+        Who teaches the T2 images instead of their labels (the face teacher): called with
+        the study and the plans, returns each relabelled robot's T2 values.
     """
     if workers < 1:
         raise BerensonError(f"workers must be >= 1, got {workers}")
     t0 = time.perf_counter()
     study, plans = plan_study(data, params, spec=spec, rng=rng)
+    if t2_teacher is not None:
+        taught = tuple(sorted(t2_teacher(study, plans).items()))
+        fp = hashlib.sha256(f"{study.fingerprint}{taught}".encode()).hexdigest()[:16]
+        study = dataclasses.replace(study, t2_labels=taught, fingerprint=fp)
     check_refs = [
         (list(dict.fromkeys(s.image for s in data.lab.samples)), data.lab.source or "lab"),
         (list(dict.fromkeys(s.image for s in data.museum.samples)), data.museum.source or "museum"),

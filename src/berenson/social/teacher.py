@@ -22,7 +22,6 @@ from typing import Any
 
 from berenson._rng import RngLike, as_generator
 from berenson.errors import BerensonError
-from berenson.social.expressions import VALUES
 from berenson.social.faces import FaceSet, builtin_faces, load_faces
 from berenson.social.game import GameParams, ImitationGame, play
 from berenson.social.isp import ISP, FaceReader, ISPParams
@@ -197,8 +196,26 @@ def make_teacher(
     return FaceTeacher(isp, faces, visitor_persons(faces, isp, visitors), rng=g_teach)
 
 
-def check_values(values: Sequence[str]) -> None:
-    """The value set must be IS's (the face teaches positive, negative, neutral, surprise)."""
-    extra = [v for v in values if v not in VALUES]
-    if extra:
-        raise BerensonError(f"a face cannot teach the values {', '.join(extra)}")
+def population_teacher(teacher: FaceTeacher) -> Any:
+    """The population study's museum days taught by faces: for each P2 robot, a visitor shows
+    the value of each artwork of its day once and the robot's reading teaches all of that
+    artwork's images (``run_population(t2_teacher=...)``)."""
+
+    def relabel(study: Any, plans: Sequence[Any]) -> dict[int, tuple[str, ...]]:
+        museum = study.data.museum.samples
+        out = {}
+        for plan in plans:
+            if plan.role != "P2":
+                continue
+            read: dict[tuple[str, str], str] = {}
+            labels = []
+            for i in plan.t2:
+                s = museum[i]
+                key = (s.object or s.image, s.label)
+                if key not in read:
+                    read[key] = teacher.read(s.label, visitor=len(read) + plan.index)
+                labels.append(read[key])
+            out[plan.index] = tuple(labels)
+        return out
+
+    return relabel
