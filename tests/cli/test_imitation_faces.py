@@ -6,8 +6,8 @@ import json
 
 import numpy as np
 import pytest
-from _cli import one_line_error
 
+from _cli import one_line_error
 from berenson.brain import Brain
 from berenson.cli import main
 from berenson.io import write_image
@@ -67,7 +67,9 @@ def test_bad_faces_folder_writes_nothing(tmp_path, capsys) -> None:
     (d / "readme.md").write_text("x")
     assert main(["imitation", "--faces", str(d), "--quiet", "-o", str(out)]) == 2
     assert "not an image file" in one_line_error(capsys)
-    assert main(["imitation", "--faces", str(d), "--persons", "zed", "--quiet", "-o", str(out)]) == 2
+    assert (
+        main(["imitation", "--faces", str(d), "--persons", "zed", "--quiet", "-o", str(out)]) == 2
+    )
     assert not out.exists()
 
 

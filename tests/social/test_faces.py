@@ -63,7 +63,9 @@ def test_missing_folder(tmp_path) -> None:
 
 def test_csv(tmp_path) -> None:
     _folder(tmp_path / "img", YALE)
-    (tmp_path / "f.csv").write_text("image,expression\nimg/s1_happy.png,happy\nimg/s1_sad.png,negative\n")
+    (tmp_path / "f.csv").write_text(
+        "image,expression\nimg/s1_happy.png,happy\nimg/s1_sad.png,negative\n"
+    )
     fs = load_faces_csv(tmp_path / "f.csv")
     assert [f.value for f in fs.faces] == ["positive", "negative"] and fs.persons == ("s1",)
     (tmp_path / "g.csv").write_text("image,expression\nimg/s1_happy.png,grumpy\n")

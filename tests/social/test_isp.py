@@ -39,7 +39,12 @@ def test_isp_learns_views_towards_is_like_the_dense_rule() -> None:
     isp.learn_views(_views(a), VALUES.index("positive"))
     isp.learn_views(_views(a, b), VALUES.index("negative"))
     # neuron 0 (a): 0.3 towards positive, then one step towards negative
-    w0 = isp_update(isp_update(np.zeros((1, 4)), [1.0], one_hot("positive"), 0.3), [1.0], one_hot("negative"), 0.3)
+    w0 = isp_update(
+        isp_update(np.zeros((1, 4)), [1.0], one_hot("positive"), 0.3),
+        [1.0],
+        one_hot("negative"),
+        0.3,
+    )
     assert np.allclose(isp.lms.weights_[0], w0[0])
     assert np.allclose(isp.lms.weights_[1], 0.3 * one_hot("negative"))
     assert isp.n_neurons == 2 and isp.n_frames_ == 2

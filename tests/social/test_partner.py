@@ -74,4 +74,6 @@ def test_partner_params_validated(faces) -> None:
     with pytest.raises(ValueError):
         PartnerParams(delay_s=-1)
     with pytest.raises(ValueError, match="no image"):
-        Partner(faces.subset(["builtin01"]).__class__(faces.of("builtin01", "positive")), "builtin01")
+        Partner(
+            faces.subset(["builtin01"]).__class__(faces.of("builtin01", "positive")), "builtin01"
+        )

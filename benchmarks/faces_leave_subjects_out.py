@@ -1,0 +1,66 @@
+"""Face-expression recognition by the imitation game, leave-subjects-out, with the anchor.
+
+Usage::
+
+    python benchmarks/faces_leave_subjects_out.py [--faces DIR] [--folds 5] [--minutes 3]
+        [--neurons 500] [--view-source gray|gradient] [--no-anchor] [--json PATH]
+
+Default faces: the dev Yale subjects (``$BERENSON_DATA/dev/yale-faces``). Each fold plays the
+game with the other subjects (taking turns), then reads fresh showings (poses, lighting and
+noise not seen in the game) by the game's partners and by the fold's new people, on 1 and 5
+integrated frames; the HOG + linear SVM anchor (needs the ``[anchor]`` extra) is trained with
+labels on the frames the game showed. Prints JSON (pooled accuracies and confusions).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from dataclasses import replace
+
+
+def main(argv: list[str] | None = None) -> int:
+    from berenson.paths import dev_data_dir
+    from berenson.social.evaluate import leave_subjects_out
+    from berenson.social.faces import load_faces
+    from berenson.social.game import GameParams
+    from berenson.social.isp import ISPParams
+
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--faces", default=str(dev_data_dir() / "yale-faces"))
+    p.add_argument("--folds", type=int, default=5)
+    p.add_argument("--minutes", type=float, default=3.0)
+    p.add_argument("--neurons", type=int, default=500)
+    p.add_argument("--view-source", choices=("gray", "gradient"), default="gray")
+    p.add_argument("--vote", choices=("sum", "wta"), default="sum")
+    p.add_argument("--shows", type=int, default=3)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--no-anchor", action="store_true")
+    p.add_argument("--json", metavar="PATH")
+    a = p.parse_args(argv)
+    base = ISPParams()
+    params = replace(
+        base,
+        vote=a.vote,
+        saw=replace(base.saw, n_max=a.neurons),
+        frontend=replace(base.frontend, view_source=a.view_source),
+    )
+    res = leave_subjects_out(
+        load_faces(a.faces), folds=a.folds, game=GameParams(minutes=a.minutes),
+        isp_params=params, shows=a.shows, anchor=not a.no_anchor, rng=a.seed,
+        progress=lambda line: print(line, file=sys.stderr),
+    )  # fmt: skip
+    res["options"] = vars(a)
+    text = json.dumps(res, indent=2)
+    if a.json:
+        from berenson.io import write_text
+
+        write_text(a.json, text + "\n")
+    summary = {k: round(v["accuracy"], 3) for k, v in res["pooled"].items()}
+    print(json.dumps(summary, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
