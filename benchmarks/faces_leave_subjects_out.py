@@ -3,7 +3,8 @@
 Usage::
 
     python benchmarks/faces_leave_subjects_out.py [--faces DIR] [--folds 5] [--minutes 3]
-        [--neurons 500] [--view-source gray|gradient] [--no-anchor] [--json PATH]
+        [--minutes-per-partner M] [--play rest|fold] [--neurons 500] [--region whole|central]
+        [--view-source gray|gradient] [--vote sum|wta] [--no-anchor] [--json PATH]
 
 Default faces: the dev Yale subjects (``$BERENSON_DATA/dev/yale-faces``). Each fold plays the
 game with the other subjects (taking turns), then reads fresh showings (poses, lighting and
@@ -30,7 +31,11 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--faces", default=str(dev_data_dir() / "yale-faces"))
     p.add_argument("--folds", type=int, default=5)
-    p.add_argument("--minutes", type=float, default=3.0)
+    p.add_argument("--minutes", type=float, default=3.0, help="game length (shared by partners)")
+    p.add_argument("--minutes-per-partner", type=float, help="game length per partner instead")
+    p.add_argument("--play", choices=("rest", "fold"), default="rest",
+                   help="rest: a fold's subjects are new, the others play; fold: they play")  # fmt: skip
+    p.add_argument("--region", choices=("whole", "central"), default="whole")
     p.add_argument("--neurons", type=int, default=500)
     p.add_argument("--view-source", choices=("gray", "gradient"), default="gray")
     p.add_argument("--vote", choices=("sum", "wta"), default="sum")
@@ -43,12 +48,14 @@ def main(argv: list[str] | None = None) -> int:
     params = replace(
         base,
         vote=a.vote,
+        region=a.region,
         saw=replace(base.saw, n_max=a.neurons),
         frontend=replace(base.frontend, view_source=a.view_source),
     )
     res = leave_subjects_out(
         load_faces(a.faces), folds=a.folds, game=GameParams(minutes=a.minutes),
-        isp_params=params, shows=a.shows, anchor=not a.no_anchor, rng=a.seed,
+        isp_params=params, shows=a.shows, play=a.play,
+        minutes_per_partner=a.minutes_per_partner, anchor=not a.no_anchor, rng=a.seed,
         progress=lambda line: print(line, file=sys.stderr),
     )  # fmt: skip
     res["options"] = vars(a)

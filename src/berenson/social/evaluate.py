@@ -7,6 +7,7 @@ labels on the same frames the game showed.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
@@ -138,12 +139,17 @@ def leave_subjects_out(
     shows: int = 3,
     frames: Sequence[int] = (1, 5),
     anchor: bool = True,
+    play: str = "rest",
+    minutes_per_partner: float | None = None,
     rng: RngLike = 0,
     progress: Callable[[str], None] | None = None,
 ) -> dict[str, Any]:
     """Play the game with some persons, test on the partners (new frames) and on the others.
 
-    Folds rotate over the complete persons in order. Returns per-fold and pooled scores for
+    Folds rotate over the complete persons in order: with ``play="rest"`` a fold's persons
+    are the new people and the others play; with ``play="fold"`` the fold's persons play and
+    the others are new. ``minutes_per_partner`` makes the game that long per partner (the
+    seeds' 2-3 minutes with one person); otherwise the partners share ``game``'s minutes. Returns per-fold and pooled scores for
     each integration length in ``frames`` and, when ``anchor``, the HOG + SVM anchor trained
     on the game's frames with their labels (IS) and read on single frames.
     """
@@ -154,10 +160,19 @@ def leave_subjects_out(
     rows = []
     pooled: dict[str, np.ndarray] = {}
     nmax = max(frames)
-    for k, (train, test) in enumerate(split_persons(persons, folds)):
+    if play not in ("rest", "fold"):
+        raise ValueError(f"play must be rest or fold, got {play!r}")
+    base = game or GameParams()
+    for k, (rest, chunk) in enumerate(split_persons(persons, folds)):
+        train, test = (rest, chunk) if play == "rest" else (chunk, rest)
         g_game, g_part, g_tp, g_tn = g.spawn(4)
         isp = ISP(isp_params)
-        gm = ImitationGame(isp, game, rng=g_game)
+        gp = (
+            base
+            if minutes_per_partner is None
+            else dataclasses.replace(base, minutes=minutes_per_partner * len(train))
+        )
+        gm = ImitationGame(isp, gp, rng=g_game)
         partners = [Partner(faces, p, partner, rng=c) for p, c in zip(train, g_part.spawn(len(train)), strict=True)]  # fmt: skip
         seen: list[tuple[np.ndarray, str]] = []
         if anchor:
@@ -190,6 +205,8 @@ def leave_subjects_out(
         "pooled": {k: scores(v) for k, v in pooled.items()},
         "shows": shows,
         "frames": list(frames),
+        "play": play,
+        "minutes_per_partner": minutes_per_partner,
     }
 
 

@@ -56,6 +56,10 @@ class ISPParams:
         Focus points per frame in use mode (the front end's 15).
     vote : {"sum", "wta"}
         A frame's reading: the sum of its views' ISP (default), or one vote per view.
+    region : {"whole", "central"}
+        Where focus points are taken: over the whole frame (the seeds' cited work, default)
+        or only in the front end's central area (its learning-mode box, 160 x 120 px), an
+        option for a partner who keeps the face in the middle of the camera.
     frontend, saw : the front end (the museum's) and the SAW (the seeds' 500 neurons).
     """
 
@@ -63,6 +67,7 @@ class ISPParams:
     n_learn: int = 10
     n_test: int = 15
     vote: Literal["sum", "wta"] = "sum"
+    region: Literal["whole", "central"] = "whole"
     frontend: FrontEndParams = field(default_factory=FrontEndParams)
     saw: SAWParams = field(default_factory=SAWParams)
 
@@ -73,6 +78,8 @@ class ISPParams:
             raise ValueError("n_learn and n_test must be >= 1")
         if self.vote not in ("sum", "wta"):
             raise ValueError(f"vote must be sum or wta, got {self.vote!r}")
+        if self.region not in ("whole", "central"):
+            raise ValueError(f"region must be whole or central, got {self.region!r}")
         if self.saw.n_inputs != self.frontend.n_view:
             raise ValueError("saw.n_inputs must equal the front end's view size")
 
@@ -114,10 +121,10 @@ class ISP:
         return self.saw.n_used
 
     def views(self, frame: np.ndarray, *, learning: bool) -> Views:
-        """The frame's focus-point views (whole frame; ``n_learn`` or ``n_test`` of them)."""
+        """The frame's focus-point views (``n_learn`` or ``n_test`` of them, in ``region``)."""
         p = self.params
         n = p.n_learn if learning else p.n_test
-        return self.frontend.extract(frame, n_points=n, learning=False)
+        return self.frontend.extract(frame, n_points=n, learning=p.region == "central")
 
     # -- learning (the game) -----------------------------------------------------------
     def learn_frame(self, frame: np.ndarray, is_value: str) -> int:
