@@ -11,7 +11,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--faces", metavar="DIR",
                    help="faces folder (PERSON_EXPRESSION.png, Yale naming; default: built-in drawn faces)")  # fmt: skip
     p.add_argument("--persons", metavar="A,B,...",
-                   help="who plays, taking turns (default: all persons of DIR; half the built-in ones)")  # fmt: skip
+                   help="who plays, taking turns (default: the first half of the persons; the rest stay strangers)")  # fmt: skip
     p.add_argument(
         "--minutes", type=float, default=3.0, help="length of the game (default 3; seeds 2-3)"
     )

@@ -20,7 +20,8 @@ def add_teacher_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--face-visitors", choices=("partners", "strangers"), default="partners",
                    help="who teaches: those who played the game (kiosk case, default) or strangers")  # fmt: skip
     g.add_argument("--game-minutes", type=float, default=3.0,
-                   help="length of the imitation game played without --fer (default 3)")  # fmt: skip
+                   help="minutes of the imitation game per partner, played without --fer (default 3: "
+                        "the seeds' 2-3 minutes with one person; the partners take turns)")  # fmt: skip
 
 
 def teacher_factory(args: argparse.Namespace) -> Callable[[int], Any]:

@@ -153,7 +153,8 @@ def leave_subjects_out(
     each integration length in ``frames`` and, when ``anchor``, the HOG + SVM anchor trained
     on the game's frames with their labels (IS) and read on single frames.
     """
-    from berenson.social.game import ImitationGame, play
+    from berenson.social.game import ImitationGame
+    from berenson.social.game import play as play_all
 
     persons = faces.complete_persons()
     g = as_generator(rng)
@@ -178,7 +179,7 @@ def leave_subjects_out(
         if anchor:
             for who in partners:  # the anchor sees the same frames the game shows
                 _record(who, seen)
-        play(gm, partners)
+        play_all(gm, partners)
         shown_p = shown_frames(faces, train, shows=shows, frames=nmax, partner=partner, rng=g_tp)
         shown_n = shown_frames(faces, test, shows=shows, frames=nmax, partner=partner, rng=g_tn)
         row: dict[str, Any] = {"fold": k, "game": list(train), "new": list(test),

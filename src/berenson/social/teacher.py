@@ -111,14 +111,12 @@ def faces_from(folder: str | Path | None) -> FaceSet:
 
 
 def game_persons(faces: FaceSet) -> tuple[str, ...]:
-    """Who plays the game by default: every complete person of a folder; the first half of
-    the built-in persons (the others stay strangers)."""
+    """Who plays the game by default: the first half of the complete persons (the others stay
+    strangers to the robot)."""
     persons = faces.complete_persons()
     if not persons:
         raise BerensonError("no person has an image of every expression", path=faces.source or None)
-    if faces.source == "builtin":
-        return persons[: max(1, len(persons) // 2)]
-    return persons
+    return persons[: max(1, len(persons) // 2)]
 
 
 def play_game(
@@ -176,24 +174,6 @@ def visitor_persons(faces: FaceSet, isp: ISP, who: str) -> tuple[str, ...]:
             )
         return others
     raise ValueError(f"who must be partners or strangers, got {who!r}")
-
-
-def make_teacher(
-    *,
-    fer: str | Path | None,
-    faces_dir: str | Path | None,
-    visitors: str = "partners",
-    minutes: float = 3.0,
-    rng: RngLike = None,
-) -> FaceTeacher:
-    """The face teacher of a visit or a population: loads ``fer`` or plays the game first."""
-    g_game, g_teach = as_generator(rng).spawn(2)
-    faces = faces_from(faces_dir)
-    if fer is not None:
-        isp = ISP.load(fer)
-    else:
-        isp = play_game(faces, game_persons(faces), game=GameParams(minutes=minutes), rng=g_game)
-    return FaceTeacher(isp, faces, visitor_persons(faces, isp, visitors), rng=g_teach)
 
 
 def population_teacher(teacher: FaceTeacher) -> Any:
