@@ -37,6 +37,8 @@ COMMANDS = [
     "kiosk",
     "population",
     "survey",
+    "imitation",
+    "faces",
     "bench",
 ]
 

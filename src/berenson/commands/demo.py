@@ -84,6 +84,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--port", type=int, default=8765, help="--live: port (default 8765; 0: any free one)"
     )
     p.add_argument("--no-video", action="store_true", help="no video of the visit in the report")
+    from berenson.social.cli import add_teacher_options
+
+    add_teacher_options(p)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -131,6 +134,9 @@ def run(args: argparse.Namespace) -> int:
     from berenson.live.session import VisitSession
 
     quiet = args.quiet or not console.is_terminal
+    from berenson.social.cli import teacher_factory
+
+    make_teacher = teacher_factory(args)
     summaries = []
     parallel = len(seeds) > 1 and (args.workers != 1 or args.scheduler is not None)
     if parallel:
@@ -149,6 +155,7 @@ def run(args: argparse.Namespace) -> int:
                     warn=warn,
                     progress=lambda t, k=k: update(k * params.visit_s + t),
                     observer=session.observer,
+                    teacher=make_teacher(seed),
                 )
                 video = session.write_video(out)
                 if video is not None:
@@ -219,6 +226,10 @@ def _print_visit(result, files: dict) -> None:
 
     s = result.summary
     print("\n".join(visit_lines(result)))
+    if s.get("teacher") == "face":
+        right = s["face_readings_right"]
+        print(f"  taught by faces: the robot read {100 * right:.0f} % of {s['face_readings']} expressions as meant "
+              f"(visitors {', '.join(s['face_visitors'])})")  # fmt: skip
     if s.get("show_doubt"):
         print(_doubt_line(s["doubt_frames"], s["expression_agreement_doubtful"],
                           s["expression_agreement_clear"], digits=0))  # fmt: skip

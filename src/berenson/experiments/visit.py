@@ -243,6 +243,7 @@ def run_visit(
     start: Pose | None = None,
     judgements: dict[str, str] | None = None,
     observer: Any = None,
+    teacher: Any = None,
 ) -> VisitResult:
     """Teach, then visit; return the metrics and the records for the report.
 
@@ -255,6 +256,9 @@ def run_visit(
     answer, head, robot)`` returning the values to teach on that image now (the mediator's
     buttons), ``joystick()`` -> JoystickCommand or None (the manual control of the field)
     and ``on_motor(t, output, robot)`` after each motor tick (which may pause the loop).
+    ``teacher`` None is the two-button mouse (the judgements teach); a
+    :class:`berenson.social.teacher.FaceTeacher` reads each visitor's face instead and its
+    readings teach (the metrics stay against what the visitors meant).
     """
     from berenson.brain import Brain, BrainParams
     from berenson.world.museum import default_museum
@@ -271,7 +275,8 @@ def run_visit(
     if judgements is None:
         judgements = teaching_judgements(museum, g_judge)
     brain = Brain(BrainParams(model=params.brain_model), labels=LABELS)  # type: ignore[arg-type]
-    n_views = teach(brain, museum, judgements, params, g_teach)
+    signal = judgements if teacher is None else teacher.readings(judgements)
+    n_views = teach(brain, museum, signal, params, g_teach)
     learned = learned_values(brain, museum, g_learned)
     t_teach = time.perf_counter() - t_wall
     if observer is not None:
@@ -466,6 +471,7 @@ def run_visit(
         "behaviours_off": _behaviours_off(params.motor),
         "taught_views": n_views,
         "taught": judgements,
+        **({"teacher": "mouse"} if teacher is None else {**teacher.summary(), "face_read": signal}),
         "learned": learned,
         "learned_agrees_with_taught": float(
             np.mean([learned[a] == v for a, v in judgements.items()])
