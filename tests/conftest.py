@@ -31,7 +31,7 @@ def dask_cluster():
             processes=False,
             protocol="tcp://",
             host="127.0.0.1",
-            dashboard_address=":0",  # any free port: 8787 may be taken
+            dashboard_address="127.0.0.1:0",  # any free local port: 8787 may be taken
         ) as cluster,
         distributed.Client(cluster) as client,
     ):

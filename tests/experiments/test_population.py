@@ -379,7 +379,7 @@ def test_dask_worker_dying_is_retried(study, tmp_path, monkeypatch):
             threads_per_worker=1,
             processes=True,
             host="127.0.0.1",
-            dashboard_address=":0",  # any free port: 8787 may be taken
+            dashboard_address="127.0.0.1:0",  # any free local port: 8787 may be taken
             silence_logs=logging.CRITICAL,
             env=env,
         ) as cluster,

@@ -114,7 +114,7 @@ def bench_population(quick: bool) -> dict[str, float | int | str]:
                 processes=not quick,
                 protocol="tcp://",
                 host="127.0.0.1",
-                dashboard_address=":0",  # any free port: 8787 may be taken
+                dashboard_address="127.0.0.1:0",  # any free local port: 8787 may be taken
                 silence_logs=logging.CRITICAL,
                 **({} if quick else {"env": _ONE_THREAD}),
             ) as cluster,

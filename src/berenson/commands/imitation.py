@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+from berenson.commands._common import finite_float, seed_int
+
 HELP = "play the imitation game (the robot shows expressions, a partner imitates) and save the face reader"
 
 
@@ -13,20 +15,31 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--persons", metavar="A,B,...",
                    help="who plays, taking turns (default: the first half of the persons; the rest stay strangers)")  # fmt: skip
     p.add_argument(
-        "--minutes", type=float, default=3.0, help="length of the game (default 3; seeds 2-3)"
+        "--minutes",
+        type=finite_float(),
+        default=3.0,
+        help="length of the game (default 3; seeds 2-3)",
     )
     p.add_argument(
-        "--frame-hz", type=float, default=10.0, help="frames learned per second (default 10)"
+        "--frame-hz",
+        type=finite_float(),
+        default=10.0,
+        help="frames learned per second (default 10)",
     )
-    p.add_argument("--wrong", type=float, default=0.0, help="share of wrong imitations (default 0)")
     p.add_argument(
-        "--absent", type=float, default=0.0, help="share of absent imitations (default 0)"
+        "--wrong", type=finite_float(), default=0.0, help="share of wrong imitations (default 0)"
     )
     p.add_argument(
-        "--delay", type=float, default=0.5, help="partner's reaction delay, s (default 0.5)"
+        "--absent", type=finite_float(), default=0.0, help="share of absent imitations (default 0)"
+    )
+    p.add_argument(
+        "--delay",
+        type=finite_float(),
+        default=0.5,
+        help="partner's reaction delay, s (default 0.5)",
     )
     p.add_argument("--neurons", type=int, default=500, help="SAW neurons (default the seeds' 500)")
-    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--seed", type=seed_int, default=0, help="random seed (default 0)")
     p.add_argument("-o", "--output", required=True, metavar="FER.npz", help="fer file to write")
     p.add_argument("--json", metavar="PATH", help="also write a summary as JSON")
     p.add_argument("--quiet", action="store_true", help="no progress bar")

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import time
 
+from berenson.commands._common import finite_float
 from berenson.errors import BerensonError
 
 HELP = "a web page where your webcam is Berenson's eye: teach it objects, watch its face react"
@@ -35,7 +36,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--seconds",
-        type=float,
+        type=finite_float(),
         default=None,
         help="stop after this many seconds (default: at Ctrl-C)",
     )

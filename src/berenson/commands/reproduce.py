@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from berenson.commands._common import add_brain_options, seed_int
+from berenson.commands._common import add_brain_options, finite_float, seed_int
 
 HELP = (
     "reproduce a table or figure of the papers (recognition: Paladyn sec. 5, RO-MAN Fig. 8-9, "
@@ -46,7 +46,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                         "recognition entries print every step)")  # fmt: skip
     p.add_argument("--visits", type=int, default=8, metavar="N",
                    help="readability: visits, seeds SEED..SEED+N-1 (default 8)")  # fmt: skip
-    p.add_argument("--minutes", type=float, default=None,
+    p.add_argument("--minutes", type=finite_float(), default=None,
                    help="readability: simulated minutes per visit (default: the demo's, 6)")  # fmt: skip
     p.add_argument("--quiet", action="store_true", help="no progress bars")
     add_brain_options(p)

@@ -6,6 +6,8 @@ import argparse
 from collections.abc import Callable
 from typing import Any
 
+from berenson.commands._common import finite_float
+
 
 def add_teacher_options(p: argparse.ArgumentParser) -> None:
     """``--teacher``, ``--fer``, ``--faces``, ``--face-visitors``, ``--game-minutes``."""
@@ -19,7 +21,7 @@ def add_teacher_options(p: argparse.ArgumentParser) -> None:
                    help="visitors' faces folder (default: the built-in drawn faces)")  # fmt: skip
     g.add_argument("--face-visitors", choices=("partners", "strangers"), default="partners",
                    help="who teaches: those who played the game (kiosk case, default) or strangers")  # fmt: skip
-    g.add_argument("--game-minutes", type=float, default=3.0,
+    g.add_argument("--game-minutes", type=finite_float(), default=3.0,
                    help="minutes of the imitation game per partner, played without --fer (default 3: "
                         "the seeds' 2-3 minutes with one person; the partners take turns)")  # fmt: skip
 
