@@ -401,7 +401,7 @@ class Brain:
         values, fx, fy, what = self._fields(per)
         n_e = len(self.labels)
         where_winner = model == "om-valence" or (readout == "where-winner" and model != "pi")
-        voted = bool(np.any(fx.pi > 0))
+        voted = fx.voted
         e, pos, activity = -1, None, 0.0
         fieldx = fx.field(model)
         if voted and where_winner and np.any(fx.pvi > 0):

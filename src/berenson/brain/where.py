@@ -25,7 +25,9 @@ The readouts (MODEL.md section 4, corrected 2026-12-14):
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Literal
 
 import numpy as np
@@ -221,23 +223,50 @@ def decide_joint(
     return JointResult(pvi, field, int(e), (int(ix), int(iy)), float(field[e, iy, ix]))
 
 
-@dataclass
 class Fields:
     """Every field of the chain over one axis (``(M,)``/``(E, M)``) or over (y, x) jointly
-    (``(My, Mx)``/``(E, My, Mx)``), computed once from the votes."""
+    (``(My, Mx)``/``(E, My, Mx)``), from one set of votes; each is computed when first read
+    (a single model's answer computes only what it needs) and kept."""
 
-    pi: np.ndarray  # position integration weighted by what activity (no value)
-    pvi: np.ndarray  # + valence modulation
-    npvi: np.ndarray  # + normalisation
-    competition: np.ndarray  # + competition
+    def __init__(self, pi: Callable[[], np.ndarray], pvi: Callable[[], np.ndarray],
+                 support: Callable[[], np.ndarray], a: float, n_votes: int) -> None:  # fmt: skip
+        self._pi, self._pvi, self._support, self._a = pi, pvi, support, a
+        self.voted = n_votes > 0
+
+    @cached_property
+    def pi(self) -> np.ndarray:
+        """Position integration weighted by what activity (no value)."""
+        return self._pi()
+
+    @cached_property
+    def pvi(self) -> np.ndarray:
+        """+ valence modulation."""
+        return self._pvi()
+
+    @cached_property
+    def npvi(self) -> np.ndarray:
+        """+ normalisation."""
+        return normalise(self.pvi, self._support(), self._a)
+
+    @cached_property
+    def competition(self) -> np.ndarray:
+        """+ competition."""
+        f = self.npvi
+        if not len(f):
+            return f
+        return compete(f.reshape(len(f), -1)).reshape(f.shape)
 
     def field(self, model: str) -> np.ndarray:
         """The field a step of the ablation reads its position from (``pi`` has one row)."""
-        model = canonical_model(model)
-        if model == "pi":
+        if model == "nm":
+            return self.competition
+        if model in ("pvi", "om-valence"):
+            return self.pvi
+        if model == "npvi":
+            return self.npvi
+        if canonical_model(model) == "pi":
             return self.pi[None]
-        return {"pvi": self.pvi, "om-valence": self.pvi, "npvi": self.npvi,
-                "nm": self.competition}[model]  # fmt: skip
+        raise AssertionError(model)  # canonical_model raised for unknown names
 
 
 def fields(
@@ -247,18 +276,15 @@ def fields(
     m: int,
     params: WhereParams,
 ) -> Fields:
-    """All four fields of one axis from the votes: centres ``(k,)`` (NaN: no vote), the
+    """The four fields of one axis from the votes: centres ``(k,)`` (NaN: no vote), the
     views' what activity ``weights`` ``(k,)`` (``VF``, for ``PI``) and values ``(k, E)``."""
     c = np.asarray(centres, dtype=float)
     wt = np.asarray(weights, dtype=float).reshape(-1)
     v = np.asarray(values, dtype=float).reshape(len(c), -1)
     ok = ~np.isnan(c)
     g = bump(c[ok], m, params.sigma, circular=params.circular)  # (k, M)
-    pi = wt[ok] @ g
-    pvi = v[ok].T @ g
-    npvi = normalise(pvi, g.sum(axis=0), params.normalisation_a)
-    comp = compete(npvi) if len(npvi) else npvi
-    return Fields(pi, pvi, npvi, comp)
+    return Fields(lambda: wt[ok] @ g, lambda: v[ok].T @ g, lambda: g.sum(axis=0),
+                  params.normalisation_a, int(ok.sum()))  # fmt: skip
 
 
 def fields_joint(
@@ -278,11 +304,13 @@ def fields_joint(
     ok = ~(np.isnan(cx) | np.isnan(cy))
     gx = bump(cx[ok], m_x, params.sigma, circular=params.circular)
     gy = bump(cy[ok], m_y, params.sigma, circular=params.circular)
-    pi = np.einsum("k,ky,kx->yx", wt[ok], gy, gx)
-    pvi = np.einsum("ke,ky,kx->eyx", v[ok], gy, gx)
-    npvi = normalise(pvi, np.einsum("ky,kx->yx", gy, gx)[None], params.normalisation_a)
-    comp = compete(npvi.reshape(len(npvi), -1)).reshape(npvi.shape) if len(npvi) else npvi
-    return Fields(pi, pvi, npvi, comp)
+    return Fields(
+        lambda: np.einsum("k,ky,kx->yx", wt[ok], gy, gx),
+        lambda: np.einsum("ke,ky,kx->eyx", v[ok], gy, gx),
+        lambda: np.einsum("ky,kx->yx", gy, gx)[None],
+        params.normalisation_a,
+        int(ok.sum()),
+    )
 
 
 def what_label(oev: np.ndarray, recognised: np.ndarray) -> int:
@@ -298,10 +326,10 @@ def position_in_row(f: Fields, model: str, label: int) -> tuple[int, ...] | None
     """Index of the peak of ``model``'s field in the row of ``label`` (``pi``: its only
     row); None when there is no label or no vote. One-axis fields give ``(x,)``, joint
     fields ``(ix, iy)``."""
-    if label < 0 or not np.any(f.pi > 0):
+    if label < 0 or not f.voted:
         return None
     field = f.field(model)
-    row = field[0] if canonical_model(model) == "pi" else field[label]
+    row = field[0] if len(field) == 1 and model in ("pi", "om") else field[label]
     i = int(np.argmax(row))
     if row.ndim == 1:
         return (i,)
