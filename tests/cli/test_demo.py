@@ -75,7 +75,10 @@ def test_demo_without_a_behaviour(tmp_path, capsys) -> None:
     assert rc == 0
     s = json.loads((out / "summary.json").read_text())
     assert s["behaviours_off"] == ["appreciation", "route"]
-    assert "behaviours_off" in (out / "index.html").read_text()
+    assert (
+        "<td>behaviours switched off</td><td>appreciation, route</td>"
+        in (out / "index.html").read_text()
+    )
 
 
 def test_demo_show_doubt(tmp_path, capsys) -> None:
