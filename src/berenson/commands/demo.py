@@ -105,6 +105,10 @@ def run(args: argparse.Namespace) -> int:
     from berenson.io import check_output_dir
 
     check_output_dir(args.out, "--out", force=args.force, command="demo")
+    if args.head_port is not None and args.repeat > 1 and (args.workers != 1 or args.scheduler):
+        raise BerensonError(
+            "parallel visits drive no real head; drop --workers/--scheduler", path="--head-port"
+        )
     if args.head_port is not None:  # a port named but not there is an error, not a fallback
         from berenson.body.ssc32 import SSC32
 

@@ -137,7 +137,7 @@ def run(args: argparse.Namespace) -> int:
         args.out_dir,
         kind=args.kind,
         source=args.source,
-        n_objects=_or(args.objects, 13),
+        n_objects=args.objects,  # None: 13, or every image of a smaller folder
         learn_per_object=args.learn_per_object,
         test_per_object=_or(args.test_per_object, 100),
         labels=labels,

@@ -391,10 +391,14 @@ def extract_views(
 
 def focus_points(image: np.ndarray, *, n_points: int = 200) -> np.ndarray:
     """The front end's focus points (x, y) of ``image`` in the 320x240 frame, strongest
-    first (default front-end parameters)."""
-    from berenson.vision.frontend import FrontEnd
+    first, as the goal annotations were drawn: the front end with the on-centre saliency.
 
-    fe = FrontEnd()
+    The shipped test sets' goal zones (the 106 and the 18) were put on these points before
+    the off-centre saliency became the default; pinning the filter keeps a rebuilt annotation
+    identical to the shipped one, whatever saliency the robots then scan with."""
+    from berenson.vision.frontend import FrontEnd, FrontEndParams
+
+    fe = FrontEnd(FrontEndParams(saliency_filter="on-centre"))
     frame, _ = fe.prepare(image)
     pts, _ = fe.focus_points(fe.saliency(fe.gradient(frame)), n_points)
     return pts
