@@ -21,16 +21,33 @@ def test_modes_are_pluggable():
     assert {"teaching", "use", "imitation"} <= set(MODES)
 
 
-def test_imitation_shows_a_value_and_learns_the_views_with_it(tmp_path):
+def test_imitation_shows_is_and_its_isp_learns_the_settled_views(tmp_path):
     k = Kiosk(brain_dir=tmp_path, mode="imitation", clock=Clock())
     s = k.new_session()
     k.modes["imitation"].rng = np.random.default_rng(1)
-    for _ in range(6):
-        msg = k.image(s, _img())
-        value = msg["imitate"]["value"]
-        assert msg["expression"] == VALUE_TO_EXPRESSION[value]
-    assert k.taught == [value, value]  # every third frame of the face shown
-    assert k.brain.n_neurons > 0
+    msgs = [k.image(s, _img()) for _ in range(9)]  # 0.2 s a frame: t = 0 .. 1.6 s
+    game = s.extra["game"]
+    for m in msgs:
+        value = m["imitate"]["value"]
+        assert m["expression"] == VALUE_TO_EXPRESSION[value]
+    first_change = game.schedule[1][0]
+    assert first_change > 1.6  # holds last at least 2 s: one expression over these frames
+    # t = 0.6 .. 1.6 are past the 0.5 s reaction delay: 6 frames, every third learned
+    assert k.taught == [msgs[0]["imitate"]["value"]] * 2 and game.frames == 2
+    assert k.isp.n_neurons > 0 and k.brain.n_neurons == 0  # the object brain is left alone
+    assert msgs[-1]["imitate"]["isp_neurons"] == k.isp.n_neurons
+
+
+def test_imitation_saves_the_isp_as_a_fer_file(tmp_path):
+    from berenson.social.isp import ISP
+
+    k = Kiosk(brain_dir=tmp_path, mode="imitation", clock=Clock())
+    s = k.new_session()
+    for _ in range(9):
+        k.image(s, _img())
+    reply = k.handle(s, {"type": "save-fer", "name": "fer.npz"})
+    assert reply == {"type": "saved", "name": "fer.npz", "neurons": k.isp.n_neurons}
+    assert ISP.load(tmp_path / "fer.npz").n_neurons == k.isp.n_neurons
 
 
 class Clock:

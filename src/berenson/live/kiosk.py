@@ -104,41 +104,73 @@ class TeachingMode(UseMode):
 
 
 class ImitationMode(UseMode):
-    """The robot shows a random expression for ``show_s``; the person imitates it and each
-    frame of that time is learned with the expression's value (face view -> expression).
+    """The seeds' imitation game (Cond. 1) at the kiosk, played with :mod:`berenson.social`.
 
-    A minimal stand-in for the imitation game of the seeds (Cond. 1) built with the
-    project's Brain; ``berenson.social`` can replace it by registering its own mode.
+    The robot's internal state IS follows the game's schedule (random expressions held a
+    few seconds each, :class:`berenson.social.game.ImitationGame`); its face shows IS; the
+    person imitates and the frames are learned by the kiosk's ISP group (face view -> IS),
+    a group of its own, apart from the object brain. Frames in the first ``delay_s`` after a
+    change of expression are not learned (the person has not reacted yet), and then only
+    every ``learn_every``-th. A ``save-fer`` message saves the ISP as a fer file for
+    ``berenson faces`` and ``berenson demo --teacher face --fer``.
     """
 
     name = "imitation"
-    description = "imitate the robot's face; it learns your face views"
-    show_s = 4.0
+    description = "imitate the robot's face; it learns to read your expressions"
     learn_every = 3
+    delay_s = 0.5
 
     def __init__(self, rng: np.random.Generator | int | None = None) -> None:
         self.rng = np.random.default_rng(rng)
 
     def on_frame(self, kiosk: Kiosk, session: KioskSession, image: np.ndarray) -> dict[str, Any]:
         from berenson.body.head import VALUE_TO_EXPRESSION
+        from berenson.social.game import GameParams, ImitationGame
+        from berenson.social.isp import FaceReader
 
         now = kiosk.clock()
+        game = session.extra.get("game")
+        if game is None or now - session.extra["t0"] >= game.duration_s:  # a new round
+            game = ImitationGame(kiosk.isp, GameParams(), rng=self.rng)
+            session.extra.update(game=game, t0=now, seen=0)
+            session.extra["reader"] = FaceReader(kiosk.isp, tau_frames=5.0)
+        t = now - session.extra["t0"]
+        value = game.expression_at(t)
         head = session.head
-        if now >= session.extra.get("until", 0.0):
-            value = str(self.rng.choice(LABELS))
-            session.extra.update(until=now + self.show_s, value=value, seen=0)
-            head.set_expression(VALUE_TO_EXPRESSION.get(value, "neutral"))
-        # The face shows the drawn value, not the feeling: hold the feeling at that value.
-        shown = np.array([lab == session.extra["value"] for lab in head.labels], float)
+        head.set_expression(VALUE_TO_EXPRESSION.get(value, "neutral"))
+        # The face shows IS, not the feeling: hold the feeling at that value.
+        shown = np.array([lab == value for lab in head.labels], float)
         head.feeling = shown.copy()
         head.update(shown, session.extra.pop("dt_s", 0.1))
-        session.extra["seen"] += 1
+        settled = not game.changes_between(t - self.delay_s + 1e-9, t + 1e-9)  # reacted by now
         learned = 0
-        if session.extra["seen"] % self.learn_every == 0:  # past the first frames of a new face
-            learned = kiosk.learn(image, session.extra["value"])
+        if settled:
+            session.extra["seen"] += 1
+            if session.extra["seen"] % self.learn_every == 0:
+                with kiosk.lock:
+                    before = kiosk.isp.n_neurons
+                    game.observe(image, t)
+                    learned = kiosk.isp.n_neurons - before
+                kiosk.taught.append(value)
+        with kiosk.lock:
+            reading = session.extra["reader"].observe(image) if kiosk.isp.n_neurons else None
         msg = kiosk.answer_message(session, image, kiosk.answer(image))
-        msg["imitate"] = {"value": session.extra["value"], "learned": learned}
+        msg["imitate"] = {
+            "value": value, "learned": learned, "frames": game.frames,
+            "isp_neurons": kiosk.isp.n_neurons, "reading": reading,
+            "round_left_s": round(game.duration_s - t, 1),
+        }  # fmt: skip
         return msg
+
+    def on_message(
+        self, kiosk: Kiosk, session: KioskSession, msg: dict[str, Any]
+    ) -> dict[str, Any]:
+        if msg["type"] == "save-fer":
+            path = kiosk.brain_path(msg.get("name"))
+            with kiosk.lock:
+                kiosk.isp.save(path)
+            return {"type": "saved", "name": path.name, "neurons": kiosk.isp.n_neurons}
+        return super().on_message(kiosk, session, msg)
 
 
 #: The modes a kiosk offers, by name (add one to plug a new mode in).
@@ -205,6 +237,16 @@ class Kiosk:
         self.lock = threading.Lock()
         self.taught: list[str] = []
         self.shared: KioskSession | None = None  # the server camera's session, when there is one
+        self._isp: Any = None
+
+    @property
+    def isp(self) -> Any:
+        """The kiosk's ISP group (face view -> expression), learned in the imitation mode."""
+        if self._isp is None:
+            from berenson.social.isp import ISP
+
+            self._isp = ISP()
+        return self._isp
 
     # -- sessions --------------------------------------------------------------------------
     def new_session(self) -> KioskSession:
