@@ -372,8 +372,8 @@ class SwitchParams:
     equal to ``appreciation_s``, i.e. off) while a liked artwork is pulling. Measured: it
     also prolongs the pull of misrecognised views and lowered the face agreement.
 
-    ``route_s`` was 15 s before issue 13: the robot then did not leave the first room of the
-    default museum in 6 minutes.
+    ``route_s`` was 15 s before issue 13: with it, of two 6-minute visits of the default
+    museum one never left the first room.
 
     ``appreciation_idle_s``: an appreciation phase in which no liked artwork has pulled for
     this long ends early and the route takes over (the robot moves on when nothing in view
