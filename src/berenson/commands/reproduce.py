@@ -40,7 +40,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--test-per-object", type=int, default=100, help="test images per object (seeds: 100)"
     )
     p.add_argument("--model", choices=("nm", "om"), default="nm",
-                   help="readability: the brain's read-out of the visits (default nm)")  # fmt: skip
+                   help="the brain's read-out (readability: of the visits; default nm)")  # fmt: skip
     p.add_argument("--visits", type=int, default=8, metavar="N",
                    help="readability: visits, seeds SEED..SEED+N-1 (default 8)")  # fmt: skip
     p.add_argument("--minutes", type=float, default=None,
