@@ -19,5 +19,5 @@ def test_bench_visits_quick_checks_the_serial_results() -> None:
     from berenson.bench.visits import bench_visits
 
     got = bench_visits(True)
-    assert got["visits"] == 2 and got["visits_serial_s"] > 0 and got["visits_2_workers_s"] > 0
+    assert got["visits_n"] == 2 and got["visits_serial_s"] > 0 and got["visits_2_workers_s"] > 0
     assert got["visits_speedup_2_workers"] > 0 and got["visits_machine_two_process_speedup"] > 0

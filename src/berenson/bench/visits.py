@@ -34,8 +34,8 @@ def bench_visits(quick: bool) -> dict[str, float | int | str]:
     if results[1] != results[2]:
         raise AssertionError("parallel visits differ from the serial ones")
     return {
-        "visits": n,
-        "visit_s": params.visit_s,
+        "visits_n": n,  # not "visits": bench merges figures beside the benchmarks' names
+        "visits_visit_s": params.visit_s,
         "visits_serial_s": round(times[1], 2),
         "visits_2_workers_s": round(times[2], 2),
         "visits_speedup_2_workers": round(times[1] / times[2], 2),
