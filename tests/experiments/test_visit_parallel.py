@@ -67,6 +67,7 @@ def test_demo_workers_end_to_end(tmp_path, capsys) -> None:
     [
         (["--workers", "0"], "--workers"),
         (["--workers", "2", "--head-port", "/dev/null"], "--head-port"),
+        (["--workers", "2", "--teacher", "face"], "--teacher"),
         (["--scheduler", "tcp://127.0.0.1:9"], "127.0.0.1:9"),
     ],
 )

@@ -105,6 +105,11 @@ def run(args: argparse.Namespace) -> int:
     from berenson.io import check_output_dir
 
     check_output_dir(args.out, "--out", force=args.force, command="demo")
+    if args.teacher == "face" and args.repeat > 1 and (args.workers != 1 or args.scheduler):
+        raise BerensonError(
+            "the face teacher's visits run in this process; drop --workers/--scheduler",
+            path="--teacher",
+        )
     if args.head_port is not None and args.repeat > 1 and (args.workers != 1 or args.scheduler):
         raise BerensonError(
             "parallel visits drive no real head; drop --workers/--scheduler", path="--head-port"
