@@ -31,7 +31,7 @@ def dask_cluster():
             processes=False,
             protocol="tcp://",
             host="127.0.0.1",
-            dashboard_address=None,
+            dashboard_address="127.0.0.1:0",  # None still binds 8787 (/metrics)
         ) as cluster,
         distributed.Client(cluster) as client,
     ):

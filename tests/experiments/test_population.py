@@ -379,7 +379,7 @@ def test_dask_worker_dying_is_retried(study, tmp_path, monkeypatch):
             threads_per_worker=1,
             processes=True,
             host="127.0.0.1",
-            dashboard_address=None,
+            dashboard_address="127.0.0.1:0",  # None still binds 8787 (/metrics)
             silence_logs=logging.CRITICAL,
             env=env,
         ) as cluster,

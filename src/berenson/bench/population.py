@@ -114,7 +114,7 @@ def bench_population(quick: bool) -> dict[str, float | int | str]:
                 processes=not quick,
                 protocol="tcp://",
                 host="127.0.0.1",
-                dashboard_address=None,
+                dashboard_address="127.0.0.1:0",  # None still binds 8787 (/metrics)
                 silence_logs=logging.CRITICAL,
                 **({} if quick else {"env": _ONE_THREAD}),
             ) as cluster,
