@@ -94,3 +94,34 @@ def test_a_brain_without_the_kiosk_values_is_refused(tmp_path):
 
     with pytest.raises(BerensonError, match="positive, negative"):
         Kiosk(Brain(labels=("cat", "dog")), brain_dir=tmp_path)
+
+
+def test_teaching_by_face_learns_the_object_with_the_expression_read(tmp_path):
+    """The kiosk's Cond. 2: the object is held, the next frames are the face, read by the
+    ISP; the object is learned with that expression (here an ISP taught one face as
+    negative, so the face reads negative)."""
+    from berenson.social.isp import ISP
+
+    face, obj = _img(), np.ascontiguousarray(_img()[::-1, ::-1])
+    isp = ISP()
+    for _ in range(3):
+        isp.learn_frame(face, "negative")
+    k = Kiosk(brain_dir=tmp_path, mode="teaching", clock=Clock(), isp=isp)
+    s = k.new_session()
+    k.image(s, obj)
+    assert k.handle(s, {"type": "teach-face"}) == {"type": "face-wait", "frames": 10}
+    msgs = [k.image(s, face) for _ in range(10)]
+    assert [m["face_teach"]["left"] for m in msgs[:-1]] == list(range(9, 0, -1))
+    assert msgs[-1]["face_teach"]["value"] == "negative" and k.taught == ["negative"]
+    assert k.brain.answer(obj).label == "negative"  # the object, not the face, was learned
+    assert "face_teach" not in k.image(s, obj)  # back to plain teaching
+
+
+def test_teaching_by_face_needs_a_face_reader(tmp_path):
+    from berenson.live.messages import MessageError
+
+    k = Kiosk(brain_dir=tmp_path, mode="teaching", clock=Clock())
+    s = k.new_session()
+    k.image(s, _img())
+    with pytest.raises(MessageError, match="imitation mode first"):
+        k.handle(s, {"type": "teach-face"})

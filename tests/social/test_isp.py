@@ -117,8 +117,17 @@ def test_fer_file_bad_inputs(tmp_path) -> None:
     with pytest.raises(BerensonError, match="kind"):
         ISP.load(tmp_path / "kind.npz")
     (tmp_path / "junk.npz").write_bytes(b"not a zip")
-    with pytest.raises(BerensonError, match="junk.npz"):
-        ISP.load(tmp_path / "junk.npz")
+    with pytest.raises(BerensonError, match=r"junk.npz: not a fer file \(not an .npz archive\)"):
+        ISP.load(tmp_path / "junk.npz")  # a text file is not called "pickled"
+    np.save(tmp_path / "one.npy", np.zeros(3))
+    with pytest.raises(BerensonError, match="single .npy array, not a fer file"):
+        ISP.load(tmp_path / "one.npy")
+    with np.load(good) as z:
+        arrays = {k: z[k] for k in z.files}
+    arrays["isp_weights"] = np.full_like(arrays["isp_weights"], np.nan)
+    np.savez(tmp_path / "nan.npz", **arrays)
+    with pytest.raises(BerensonError, match="NaN"):
+        ISP.load(tmp_path / "nan.npz")
     np.savez(tmp_path / "pickled.npz", meta_json=np.array([{"a": 1}], dtype=object))
     with pytest.raises(BerensonError, match="pickled"):
         ISP.load(tmp_path / "pickled.npz")

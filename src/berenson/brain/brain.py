@@ -525,7 +525,7 @@ class Brain:
         if not p.exists():
             raise BerensonError("no such brain file", path=p)
         raw = read_bytes_checked(p, what="brain file")
-        _check_archive(raw, p)
+        check_archive(raw, p)
         try:
             with np.load(io.BytesIO(raw), allow_pickle=False) as z:
                 arrays = {k: z[k] for k in z.files}
@@ -593,20 +593,21 @@ MAX_BRAIN_ARRAYS = 16
 MAX_BRAIN_ARRAY_BYTES = 256 * 1024 * 1024
 
 
-def _check_archive(raw: bytes, p: Path) -> None:
-    """Refuse what is not a small ``.npz`` of plain numeric arrays, from its headers only."""
+def check_archive(raw: bytes, p: Path, *, what: str = "brain file") -> None:
+    """Refuse what is not a small ``.npz`` of plain numeric arrays, from its headers only
+    (brain and fer files: ``what`` names the kind in the messages)."""
     if raw.startswith(b"\x93NUMPY"):
-        raise BerensonError("a single .npy array, not a brain file (.npz archive)", path=p)
+        raise BerensonError(f"a single .npy array, not a {what} (.npz archive)", path=p)
     if raw[:1] == b"\x80" and raw[1:2] in (b"\x02", b"\x03", b"\x04", b"\x05"):
-        raise BerensonError("a pickle, not a brain file; refusing to load it", path=p)
+        raise BerensonError(f"a pickle, not a {what}; refusing to load it", path=p)
     if not raw.startswith(b"PK"):
-        raise BerensonError("not a brain file (not an .npz archive)", path=p)
+        raise BerensonError(f"not a {what} (not an .npz archive)", path=p)
     try:
         with zipfile.ZipFile(io.BytesIO(raw)) as zf:
             members = zf.infolist()
             if len(members) > MAX_BRAIN_ARRAYS:
                 raise BerensonError(
-                    f"{len(members)} arrays, more than a brain file's {MAX_BRAIN_ARRAYS}", path=p
+                    f"{len(members)} arrays, more than a {what}'s {MAX_BRAIN_ARRAYS}", path=p
                 )
             for m in members:
                 if m.file_size > MAX_BRAIN_ARRAY_BYTES:
@@ -632,4 +633,4 @@ def _check_archive(raw: bytes, p: Path) -> None:
     except BerensonError:
         raise
     except (zipfile.BadZipFile, zlib.error, EOFError, OSError, ValueError) as exc:
-        raise BerensonError(f"truncated or not a brain file ({exc})", path=p) from None
+        raise BerensonError(f"truncated or not a {what} ({exc})", path=p) from None

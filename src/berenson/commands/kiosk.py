@@ -18,6 +18,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         default=None,
         help="start from this brain (.npz; default: a new one)",
     )
+    p.add_argument(
+        "--fer", metavar="FER.npz", default=None,
+        help="read faces with this ISP (berenson imitation; default: learned in the imitation mode)",
+    )  # fmt: skip
     p.add_argument("--port", type=int, default=8765, help="port (default 8765; 0: any free one)")
     p.add_argument("--host", default="127.0.0.1", help="address to listen on (default 127.0.0.1)")
     p.add_argument(
@@ -61,12 +65,17 @@ def run(args: argparse.Namespace) -> int:
         from berenson.brain import Brain
 
         brain = Brain.load(args.brain)
+    isp = None
+    if args.fer is not None:
+        from berenson.social.isp import ISP
+
+        isp = ISP.load(args.fer)
     folder = Path(args.dir)
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise BerensonError(f"cannot create the folder ({exc.strerror})", path=folder) from None
-    kiosk = Kiosk(brain, brain_dir=folder, mode=args.mode)
+    kiosk = Kiosk(brain, brain_dir=folder, mode=args.mode, isp=isp)
     broadcast = Broadcast() if args.camera is not None else None
     camera = None if broadcast is None else CameraSource(args.camera, kiosk, broadcast.publish)
     with ServerThread(kiosk_app(kiosk, broadcast), host=args.host, port=args.port) as server:

@@ -86,14 +86,59 @@ class UseMode:
 
 
 class TeachingMode(UseMode):
-    """Show an object, press positive or negative: the brain learns the last frame."""
+    """Show an object, then press positive or negative, or make a face.
+
+    ``teach``: the brain learns the last frame with the pressed value (the seeds' mouse).
+    ``teach-face``: the last frame is held as the object; the next ``face_frames`` frames are
+    the person's face, read by the kiosk's ISP group (learned in the imitation mode or given
+    with ``--fer``) and integrated over those frames (:class:`berenson.social.isp.FaceReader`);
+    the expression read is the value the object is learned with (the seeds' Cond. 2: the
+    recognised facial expression is the unconditional stimulus).
+    """
 
     name = "teaching"
-    description = "show an object, then press positive or negative"
+    description = "show an object, then press positive or negative, or make a face"
+    face_frames = 10
+
+    def on_frame(self, kiosk: Kiosk, session: KioskSession, image: np.ndarray) -> dict[str, Any]:
+        pending = session.extra.get("face_object")
+        if pending is None:
+            return super().on_frame(kiosk, session, image)
+        with kiosk.lock:
+            session.extra["face_reader"].observe(image)
+        session.extra["face_left"] -= 1
+        msg = super().on_frame(kiosk, session, image)
+        if session.extra["face_left"] > 0:
+            msg["face_teach"] = {"left": session.extra["face_left"]}
+            return msg
+        value = session.extra.pop("face_reader").value
+        session.extra.pop("face_object")
+        session.extra.pop("face_left")
+        if value not in kiosk.brain.labels:
+            msg["face_teach"] = {"left": 0, "value": value, "recruited": 0,
+                                 "error": f"the brain has no {value!r} value"}  # fmt: skip
+            return msg
+        n = kiosk.learn(pending, value)
+        msg["face_teach"] = {"left": 0, "value": value, "recruited": n}
+        msg["neurons"] = kiosk.brain.n_neurons
+        return msg
 
     def on_message(
         self, kiosk: Kiosk, session: KioskSession, msg: dict[str, Any]
     ) -> dict[str, Any]:
+        if msg["type"] == "teach-face":
+            from berenson.social.isp import FaceReader
+
+            if session.image is None:
+                raise MessageError("no camera frame yet: allow the camera, show the object")
+            if kiosk.isp.n_neurons == 0:
+                raise MessageError(
+                    "the kiosk cannot read faces yet: play the imitation mode first "
+                    "(or start with --fer FER.npz)"
+                )
+            session.extra.update(face_object=session.image.copy(), face_left=self.face_frames,
+                                 face_reader=FaceReader(kiosk.isp))  # fmt: skip
+            return {"type": "face-wait", "frames": self.face_frames}
         if msg["type"] != "teach":
             return super().on_message(kiosk, session, msg)
         label = choice(msg, "label", LABELS)
@@ -207,6 +252,8 @@ class Kiosk:
     Parameters
     ----------
     brain : the Brain to teach and use (a fresh one when None).
+    isp : the face reader (:class:`berenson.social.isp.ISP`, e.g. from a fer file); a fresh
+        one, learned in the imitation mode, when None.
     brain_dir : the only folder the page may save brains to and load them from.
     mode : the mode new pages start in.
     clock : wall clock in seconds (the face integrates over it; tests pass a fake).
@@ -217,6 +264,7 @@ class Kiosk:
         brain: Any = None,
         *,
         brain_dir: str | Path,
+        isp: Any = None,
         mode: str = "teaching",
         clock: Callable[[], float] = time.monotonic,
     ) -> None:
@@ -237,7 +285,7 @@ class Kiosk:
         self.lock = threading.Lock()
         self.taught: list[str] = []
         self.shared: KioskSession | None = None  # the server camera's session, when there is one
-        self._isp: Any = None
+        self._isp: Any = isp
 
     @property
     def isp(self) -> Any:

@@ -198,10 +198,11 @@ class ISP:
             raise BerensonError("no such fer file", path=p)
         if p.is_dir():
             raise BerensonError("is a folder, not a fer file", path=p)
-        try:
-            raw = p.read_bytes()
-        except OSError as exc:
-            raise BerensonError(f"cannot read ({exc.strerror})", path=p) from None
+        from berenson.brain.brain import check_archive
+        from berenson.io import read_bytes_checked
+
+        raw = read_bytes_checked(p, what="fer file")
+        check_archive(raw, p, what="fer file")
         try:
             with np.load(io.BytesIO(raw), allow_pickle=False) as z:
                 arrays = {k: z[k] for k in z.files}
@@ -241,6 +242,10 @@ class ISP:
             for k in ("saw_weights", "saw_last_win", "isp_weights"):
                 if k not in arrays:
                     raise ValueError(f"missing array {k}")
+                if arrays[k].dtype.kind not in "fiu":
+                    raise ValueError(f"{k} is not numeric ({arrays[k].dtype})")
+                if arrays[k].dtype.kind == "f" and not np.all(np.isfinite(arrays[k])):
+                    raise ValueError(f"{k} holds NaN or infinite values")
             isp.saw.set_weights(arrays["saw_weights"])
             if isp.saw.n_used != n or arrays["isp_weights"].shape != (n, len(VALUES)):
                 raise ValueError("neuron count mismatch")
