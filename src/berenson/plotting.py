@@ -2,6 +2,11 @@
 
 Figures are :class:`matplotlib.figure.Figure` objects made directly, so the caller's
 matplotlib backend (a notebook's inline one, say) is never switched or touched.
+
+Every public plotting function of the package follows one pattern: it returns its
+``Figure``; it takes ``ax=`` (one panel) or ``fig=`` (several panels: a ``Figure`` or a
+``SubFigure`` to fill) to draw into the caller's figure, and then leaves that figure's layout
+alone; it saves a PNG only when given a ``path``.
 """
 
 from __future__ import annotations
@@ -47,14 +52,25 @@ def figure_axes(ax: Any | None, *, figsize: tuple[float, float]) -> tuple[Any, A
     return subplots(figsize=figsize)
 
 
-def save_figure(fig: Any, path: str | Path) -> Path:
-    """Save a figure as PNG atomically."""
+def figure_or_new(fig: Any | None, *, figsize: tuple[float, float]) -> Any:
+    """The given figure (or subfigure) to draw several panels into, or a new ``Figure``."""
+    if fig is not None:
+        return fig
+    from matplotlib.figure import Figure
+
+    return Figure(figsize=figsize)
+
+
+def save_figure(fig: Any, path: str | Path, *, dpi: float = 110,
+                bbox_inches: str | None = "tight") -> Path:  # fmt: skip
+    """Save a figure as PNG atomically (a ``SubFigure``: its whole root figure); the path."""
     import io
 
     from berenson.io import atomic_open
 
+    fig = getattr(fig, "figure", fig)  # a SubFigure has no savefig of its own
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
+    fig.savefig(buf, format="png", dpi=dpi, bbox_inches=bbox_inches)
     with atomic_open(path, "wb") as fh:
         fh.write(buf.getvalue())
     return Path(path)

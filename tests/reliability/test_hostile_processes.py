@@ -341,6 +341,12 @@ NOTEBOOK = textwrap.dedent(
         ax = mine.subplots()
         assert sv.plot_table4(res, ax=ax) is mine and ax.has_data()
         sv.table4_figure(res, sys.argv[1])
+        import numpy as np
+        from berenson.social.evaluate import plot_confusion
+        from berenson.experiments.population_report import plot_mad
+        assert plot_confusion(np.eye(4), ax=mine.subplots()) is mine
+        assert isinstance(plot_mad({p: np.eye(3) for p in ("P", "P1", "P2")}, 5), Figure)
+    assert "matplotlib.pyplot" not in sys.modules
     assert matplotlib.get_backend() == "svg", matplotlib.get_backend()
     assert out.getvalue() == "" and err.getvalue() == "", (out.getvalue(), err.getvalue())
     assert logging.getLogger().handlers == []

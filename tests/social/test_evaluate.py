@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from _plots import check_plot_api
 from berenson.errors import BerensonError
 from berenson.social.evaluate import (
     confusion,
@@ -28,8 +29,11 @@ def test_confusion_and_scores_known_answer() -> None:
 
 
 def test_plot_confusion(tmp_path) -> None:
-    path = plot_confusion(np.eye(4, dtype=int) * 3, tmp_path / "c.png", title="t")
-    assert path.read_bytes()[:4] == b"\x89PNG"
+    check_plot_api(lambda **kw: plot_confusion(np.eye(4, dtype=int) * 3, title="t", **kw),
+                   tmp_path, extra_axes=1)  # fmt: skip
+    fig = plot_confusion(np.eye(4, dtype=int) * 3, title="t")
+    ax = fig.axes[0]  # the other axes is the colour bar
+    assert ax.get_title() == "t" and [t.get_text() for t in ax.texts].count("3") == 4
 
 
 def test_leave_subjects_out_small() -> None:

@@ -40,8 +40,9 @@ def run(args: argparse.Namespace) -> int:
         raise BerensonError("give a faces folder or a .csv file", path=src)
     res = read_images(isp, faces)
     res.update(fer=str(args.fer), faces=str(src), game_persons=isp.info.get("persons", []))
-    png = plot_confusion(res["confusion"], out / "confusion.png",
-                         title=f"{Path(args.fer).name} on {src.name}: {100 * res['accuracy']:.0f} %")  # fmt: skip
+    png = out / "confusion.png"
+    plot_confusion(res["confusion"], png,
+                   title=f"{Path(args.fer).name} on {src.name}: {100 * res['accuracy']:.0f} %")  # fmt: skip
     write_json(out / "faces.json", res)
     rec = ", ".join(
         f"{v} {'n/a' if r is None else f'{100 * r:.0f} %'}" for v, r in res["recall"].items()

@@ -182,36 +182,80 @@ def write_report(
         header = ["robot", *[f"img{j}" for j in range(m.shape[1])]]
         rows = [[i, *row.tolist()] for i, row in enumerate(m)]
         write_text(f / f"iterations_{pop}.csv", _csv(header, rows))
-    written.update(plot_figures(mats, cap, f))
+    written.update(write_figures(mats, cap, f))
     write_text(f / "report.html", _html("\n".join(md), written))
     written["html"] = f / "report.html"
     return written
 
 
-def plot_figures(mats: dict[str, np.ndarray], cap: int, folder: Path) -> dict[str, Path]:
-    """Figures 16/18 (mean and SD of the per-image average iteration, per population) and
-    17/19 (mean of the per-image minimum), plus per-image MAD of P1 vs P2."""
-    from berenson.experiments.population_stats import capped, mad
-    from berenson.plotting import save_figure, subplots
+def write_figures(mats: dict[str, np.ndarray], cap: int, folder: Path) -> dict[str, Path]:
+    """Write :func:`plot_mean_iterations`, :func:`plot_min_iterations` and :func:`plot_mad`
+    into ``folder``; their paths."""
+    folder = Path(folder)
+    out = {"fig_mean": folder / "fig_mean_iterations.png",
+           "fig_min": folder / "fig_min_iterations.png", "fig_mad": folder / "fig_mad.png"}  # fmt: skip
+    plot_mean_iterations(mats, cap, out["fig_mean"])
+    plot_min_iterations(mats, cap, out["fig_min"])
+    plot_mad(mats, cap, out["fig_mad"])
+    return out
 
-    its = {p: capped(m, cap) for p, m in mats.items()}
-    colours = {"P": "#7f7f7f", "P1": "#1f4fe0", "P2": "#e41a1c"}
-    out = {}
-    fig, ax = subplots(figsize=(4.5, 3.5))
+
+_POP_COLOURS = {"P": "#7f7f7f", "P1": "#1f4fe0", "P2": "#e41a1c"}
+
+
+def _capped(mats: dict[str, np.ndarray], cap: int) -> dict[str, np.ndarray]:
+    from berenson.experiments.population_stats import capped
+
+    return {p: capped(m, cap) for p, m in mats.items()}
+
+
+def plot_mean_iterations(mats: dict[str, np.ndarray], cap: int,
+                         path: str | os.PathLike[str] | None = None, *,
+                         ax: Any | None = None) -> Any:  # fmt: skip
+    """Figures 16/18: mean of the per-image average iteration per population, with the
+    table's deviation as error bar, on ``ax`` if given; the figure (saved if ``path``)."""
+    from berenson.plotting import figure_axes, save_figure
+
+    its = _capped(mats, cap)
+    fig, ax = figure_axes(ax, figsize=(4.5, 3.5))
     # bar: mean over images of the robots' average; error bar: the table's "Deviation"
     # (mean over images of the SD across robots), the diversity the seed compares
     means = [its[p].mean(axis=0).mean() for p in POPS]
     devs = [its[p].std(axis=0, ddof=1).mean() if its[p].shape[0] > 1 else 0.0 for p in POPS]
-    ax.bar(POPS, means, yerr=devs, color=[colours[p] for p in POPS], capsize=6)
+    ax.bar(POPS, means, yerr=devs, color=[_POP_COLOURS[p] for p in POPS], capsize=6)
     ax.set_ylabel("iteration of matching")
     ax.set_title("Mean iteration and deviation (cf. Fig. 16/18)")
-    out["fig_mean"] = save_figure(fig, folder / "fig_mean_iterations.png")
-    fig, ax = subplots(figsize=(4.5, 3.5))
-    ax.bar(POPS, [its[p].min(axis=0).mean() for p in POPS], color=[colours[p] for p in POPS])
+    if path is not None:
+        save_figure(fig, path)
+    return fig
+
+
+def plot_min_iterations(mats: dict[str, np.ndarray], cap: int,
+                        path: str | os.PathLike[str] | None = None, *,
+                        ax: Any | None = None) -> Any:  # fmt: skip
+    """Figures 17/19: mean of the per-image minimum iteration per population, on ``ax`` if
+    given; the figure (saved if ``path``)."""
+    from berenson.plotting import figure_axes, save_figure
+
+    its = _capped(mats, cap)
+    fig, ax = figure_axes(ax, figsize=(4.5, 3.5))
+    ax.bar(POPS, [its[p].min(axis=0).mean() for p in POPS], color=[_POP_COLOURS[p] for p in POPS])
     ax.set_ylabel("mean of per-image minimum iteration")
     ax.set_title("Mean of the minimum iteration (cf. Fig. 17/19)")
-    out["fig_min"] = save_figure(fig, folder / "fig_min_iterations.png")
-    fig, ax = subplots(figsize=(4.5, 4))
+    if path is not None:
+        save_figure(fig, path)
+    return fig
+
+
+def plot_mad(mats: dict[str, np.ndarray], cap: int, path: str | os.PathLike[str] | None = None,
+             *, ax: Any | None = None) -> Any:  # fmt: skip
+    """Per-image MAD of P1 against P2 (the diversity per test image), on ``ax`` if given;
+    the figure (saved if ``path``)."""
+    from berenson.experiments.population_stats import mad
+    from berenson.plotting import figure_axes, save_figure
+
+    its = _capped(mats, cap)
+    fig, ax = figure_axes(ax, figsize=(4.5, 4))
     m1, m2 = mad(its["P1"], axis=0), mad(its["P2"], axis=0)
     ax.scatter(m1, m2, s=14, color="#333333")
     top = max(float(np.max(m1, initial=0)), float(np.max(m2, initial=0)), 1.0)
@@ -219,8 +263,9 @@ def plot_figures(mats: dict[str, np.ndarray], cap: int, folder: Path) -> dict[st
     ax.set_xlabel("MAD of P1 (per image)")
     ax.set_ylabel("MAD of P2 (per image)")
     ax.set_title("Diversity per test image")
-    out["fig_mad"] = save_figure(fig, folder / "fig_mad.png")
-    return out
+    if path is not None:
+        save_figure(fig, path)
+    return fig
 
 
 def _html(markdown: str, files: dict[str, Path]) -> str:

@@ -28,16 +28,21 @@ EXPRESSION_VALUE = {
 }
 
 
-def _timeline_png(result: VisitResult, path: Path) -> None:
+def plot_timeline(result: VisitResult, path: str | Path | None = None, *,
+                  fig: Any | None = None) -> Any:  # fmt: skip
+    """The visit over time in three panels: the face's expression, the heading field's
+    activity with the robot's heading, and the motor commands with the route phase. Drawn
+    into ``fig`` (a ``Figure`` or ``SubFigure``) if given, else a new figure laid out tight;
+    the figure (saved as PNG if ``path``)."""
     from matplotlib.colors import ListedColormap
 
-    from berenson.plotting import subplots
+    from berenson.plotting import figure_or_new, save_figure
 
     tl = result.timeline
     t = tl["t_s"]
-    fig, axes = subplots(
-        3, 1, figsize=(10, 6.5), sharex=True, gridspec_kw={"height_ratios": [1, 3, 1.2]}
-    )
+    own = fig is None
+    fig = figure_or_new(fig, figsize=(10, 6.5))
+    axes = fig.subplots(3, 1, sharex=True, gridspec_kw={"height_ratios": [1, 3, 1.2]})
     cols = [np.array(VALUE_RGB[EXPRESSION_VALUE[e]]) / 255 for e in EXPRESSIONS]
     ex = np.asarray(tl["expression"])[None, :]
     if t.size:
@@ -80,11 +85,11 @@ def _timeline_png(result: VisitResult, path: Path) -> None:
     axes[2].set_ylim(-1.05, 1.05)
     axes[2].legend(loc="upper right", fontsize=7, ncol=3)
     axes[2].set_xlabel("simulated time (s)")
-    fig.tight_layout()
-    from berenson.io import atomic_open
-
-    with atomic_open(path, "wb") as fh:
-        fig.savefig(fh, format="png", dpi=90)
+    if own:
+        fig.tight_layout()
+    if path is not None:
+        save_figure(fig, path, dpi=90, bbox_inches=None)
+    return fig
 
 
 def _snapshot_image(snap: dict[str, Any]) -> np.ndarray:
@@ -143,7 +148,7 @@ def write_report(result: VisitResult, out_dir: str | Path) -> dict[str, Path]:
     from berenson.experiments.visit_tables import write_map
 
     write_map(result, files["map"])
-    _timeline_png(result, files["timeline"])
+    plot_timeline(result, files["timeline"])
     snaps = []
     for k, s in enumerate(result.snapshots):
         p = out / f"snapshot_{k}.png"
@@ -238,7 +243,6 @@ def write_seeds_report(agg: dict[str, Any], out_dir: str | Path) -> dict[str, Pa
     import io
 
     from berenson.experiments.visit import SEED_COLUMNS
-    from berenson.plotting import VALUE_COLOURS, save_figure, subplots
 
     out = Path(out_dir)
     files = {"json": out / "seeds.json", "csv": out / "seeds.csv", "png": out / "seeds.png", "html": out / "seeds.html"}  # fmt: skip
@@ -251,38 +255,7 @@ def write_seeds_report(agg: dict[str, Any], out_dir: str | Path) -> dict[str, Pa
     write_text(files["csv"], buf.getvalue())
 
     rows = agg["per_seed"]
-    x = np.arange(len(rows))
-    fig, (a1, a2) = subplots(1, 2, figsize=(10, 3.4))
-    a1.bar(
-        x - 0.2,
-        [r["time_near_liked_s"] for r in rows],
-        0.4,
-        color=VALUE_COLOURS["positive"],
-        label="near liked",
-    )
-    a1.bar(
-        x + 0.2,
-        [r["time_near_disliked_s"] for r in rows],
-        0.4,
-        color=VALUE_COLOURS["negative"],
-        label="near disliked",
-    )
-    a1.set_xticks(x, [str(r["seed"]) for r in rows])
-    a1.set_xlabel("seed")
-    a1.set_ylabel("seconds within 2 m, facing")
-    a1.legend()
-    agree = [
-        np.nan if r["expression_agreement"] is None else r["expression_agreement"] for r in rows
-    ]
-    a2.bar(x, agree, 0.6, color="#4daf4a")
-    for i, r in enumerate(rows):
-        a2.text(i, 0.02, str(r["agreement_frames"]), ha="center", va="bottom", fontsize=8)
-    a2.set_xticks(x, [str(r["seed"]) for r in rows])
-    a2.set_ylim(0, 1.05)
-    a2.set_xlabel("seed (number: frames filled by an artwork)")
-    a2.set_ylabel("face agrees with taught value")
-    fig.tight_layout()
-    save_figure(fig, files["png"])
+    plot_seeds(agg, files["png"])
 
     head = "".join(f"<th>{html.escape(SEED_COLUMN_WORDS.get(k, k))}</th>" for k in SEED_COLUMNS)
     body = "".join(
@@ -324,3 +297,50 @@ the seconds and the frames of every visit.</p>
 """,
     )
     return files
+
+
+def plot_seeds(agg: dict[str, Any], path: str | Path | None = None, *,
+               fig: Any | None = None) -> Any:  # fmt: skip
+    """Per seed of :func:`summarise_visits`: time near liked and disliked artworks (left) and
+    the face's agreement with the taught value (right). Drawn into ``fig`` (a ``Figure`` or
+    ``SubFigure``) if given, else a new figure laid out tight; the figure (saved if ``path``)."""
+    from berenson.plotting import VALUE_COLOURS, figure_or_new, save_figure
+
+    rows = agg["per_seed"]
+    x = np.arange(len(rows))
+    own = fig is None
+    fig = figure_or_new(fig, figsize=(10, 3.4))
+    a1, a2 = fig.subplots(1, 2)
+    a1.bar(
+        x - 0.2,
+        [r["time_near_liked_s"] for r in rows],
+        0.4,
+        color=VALUE_COLOURS["positive"],
+        label="near liked",
+    )
+    a1.bar(
+        x + 0.2,
+        [r["time_near_disliked_s"] for r in rows],
+        0.4,
+        color=VALUE_COLOURS["negative"],
+        label="near disliked",
+    )
+    a1.set_xticks(x, [str(r["seed"]) for r in rows])
+    a1.set_xlabel("seed")
+    a1.set_ylabel("seconds within 2 m, facing")
+    a1.legend()
+    agree = [
+        np.nan if r["expression_agreement"] is None else r["expression_agreement"] for r in rows
+    ]
+    a2.bar(x, agree, 0.6, color="#4daf4a")
+    for i, r in enumerate(rows):
+        a2.text(i, 0.02, str(r["agreement_frames"]), ha="center", va="bottom", fontsize=8)
+    a2.set_xticks(x, [str(r["seed"]) for r in rows])
+    a2.set_ylim(0, 1.05)
+    a2.set_xlabel("seed (number: frames filled by an artwork)")
+    a2.set_ylabel("face agrees with taught value")
+    if own:
+        fig.tight_layout()
+    if path is not None:
+        save_figure(fig, path)
+    return fig

@@ -8,7 +8,6 @@ legible whatever the museum's size. Every table row names its figure in words wi
 from __future__ import annotations
 
 import html
-import io
 import math
 from collections.abc import Sequence
 from pathlib import Path
@@ -17,18 +16,7 @@ from typing import Any
 import numpy as np
 
 from berenson.experiments.observers import SEEDS_TABLE5
-from berenson.io import atomic_open
 from berenson.plotting import VALUE_COLOURS
-
-
-def _save(fig: Any, path: Path) -> None:
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-
-    FigureCanvasAgg(fig)
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
-    with atomic_open(path, "wb") as fh:
-        fh.write(buf.getvalue())
 
 
 def map_figure(
@@ -39,18 +27,24 @@ def map_figure(
     taught: dict[str, str],
     observers: np.ndarray | None = None,
     width_in: float = 11.0,
+    ax: Any | None = None,
+    path: str | Path | None = None,
 ) -> Any:
     """The museum seen from above: rooms (named), walls, route, artworks in the colour of the
     value the robot learned with a dot for the taught one and their names, the robot's path,
-    start and end, where the simulated visitors stood; a legend below the plan."""
-    from matplotlib.figure import Figure
+    start and end, where the simulated visitors stood; a legend below the plan.
+
+    Drawn on ``ax`` if given (its figure's size and layout left to the caller), else on a new
+    figure ``width_in`` wide laid out tight; returns the figure, saved as PNG if ``path``."""
     from matplotlib.lines import Line2D
     from matplotlib.patches import Polygon
 
+    from berenson.plotting import figure_axes, save_figure
+
     lo, hi = museum.outline.min(axis=0), museum.outline.max(axis=0)
     w, h = max(hi[0] - lo[0], 1e-6), max(hi[1] - lo[1], 1e-6)
-    fig = Figure(figsize=(width_in, max(2.5, min(width_in * h / w, 14.0)) + 1.2))
-    ax = fig.add_subplot()
+    own = ax is None
+    fig, ax = figure_axes(ax, figsize=(width_in, max(2.5, min(width_in * h / w, 14.0)) + 1.2))
     for r in museum.rooms:
         ax.add_patch(Polygon(r.polygon, closed=True, facecolor="#f3f1ea", edgecolor="none"))
         c = r.polygon.mean(axis=0)
@@ -107,18 +101,27 @@ def map_figure(
                               label="simulated visitor (where it stood)"))  # fmt: skip
     ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=4,
               fontsize=8, frameon=False)  # fmt: skip
-    fig.tight_layout()
+    if own:
+        fig.tight_layout()
+    if path is not None:
+        save_figure(fig, path)
     return fig
 
 
-def write_map(result: Any, path: Path) -> Path:
-    """``map.png`` of a visit (see :func:`map_figure`)."""
+def plot_map(result: Any, path: str | Path | None = None, *, ax: Any | None = None) -> Any:
+    """:func:`map_figure` of a visit's result (where the simulated visitors stood included),
+    on ``ax`` if given; the figure (saved as PNG if ``path``)."""
     rd = result.summary.get("readability", {})
     obs = rd.get("positions_m")
-    fig = map_figure(result.museum, trajectory=result.trajectory, learned=result.learned,
-                     taught=result.taught,
-                     observers=None if obs is None else np.asarray(obs, dtype=float))  # fmt: skip
-    _save(fig, path)
+    return map_figure(result.museum, trajectory=result.trajectory, learned=result.learned,
+                      taught=result.taught,
+                      observers=None if obs is None else np.asarray(obs, dtype=float),
+                      ax=ax, path=path)  # fmt: skip
+
+
+def write_map(result: Any, path: Path) -> Path:
+    """``map.png`` of a visit (see :func:`map_figure`); the path."""
+    plot_map(result, path)
     return path
 
 

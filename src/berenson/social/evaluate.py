@@ -224,16 +224,15 @@ def _record(who: Partner, seen: list[tuple[np.ndarray, str]]) -> None:
     who.frame = frame  # type: ignore[method-assign]
 
 
-def plot_confusion(conf: np.ndarray, path: str | Path, *, title: str = "") -> Path:
-    """The confusion matrix as a PNG (rows: shown, columns: read; shares of each row)."""
-    from matplotlib.figure import Figure
-
-    from berenson.io import atomic_open
+def plot_confusion(conf: np.ndarray, path: str | Path | None = None, *, title: str = "",
+                   ax: Any | None = None) -> Any:  # fmt: skip
+    """The confusion matrix (rows: shown, columns: read; shares of each row, counts written),
+    on ``ax`` if given; the :class:`matplotlib.figure.Figure` (saved as PNG if ``path``)."""
+    from berenson.plotting import figure_axes, save_figure
 
     c = np.asarray(conf, dtype=float)
     share = c / np.maximum(c.sum(axis=1, keepdims=True), 1)
-    fig = Figure(figsize=(4.6, 4.0))
-    ax = fig.add_subplot()
+    fig, ax = figure_axes(ax, figsize=(4.6, 4.0))
     im = ax.imshow(share, vmin=0, vmax=1, cmap="Blues")
     ax.set_xticks(range(len(VALUES)), VALUES, rotation=30)
     ax.set_yticks(range(len(VALUES)), VALUES)
@@ -246,10 +245,6 @@ def plot_confusion(conf: np.ndarray, path: str | Path, *, title: str = "") -> Pa
     fig.colorbar(im, ax=ax, fraction=0.046)
     if title:
         ax.set_title(title)
-    import io
-
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
-    with atomic_open(path, "wb") as fh:
-        fh.write(buf.getvalue())
-    return Path(path)
+    if path is not None:
+        save_figure(fig, path)
+    return fig
