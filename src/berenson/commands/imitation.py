@@ -39,6 +39,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="partner's reaction delay, s (default 0.5)",
     )
     p.add_argument("--neurons", type=int, default=500, help="SAW neurons (default the seeds' 500)")
+    p.add_argument("--saliency", choices=("off-centre", "on-centre"), default=None,
+                   help="the ISP front end's saliency filter (default the front end's: "
+                        "off-centre, the seeds')")  # fmt: skip
     p.add_argument("--seed", type=seed_int, default=0, help="random seed (default 0)")
     p.add_argument("-o", "--output", required=True, metavar="FER.npz", help="fer file to write")
     p.add_argument("--json", metavar="PATH", help="also write a summary as JSON")
@@ -66,6 +69,10 @@ def run(args: argparse.Namespace) -> int:
         )
         base = ISPParams()
         isp_params = replace(base, saw=replace(base.saw, n_max=args.neurons))
+        if args.saliency is not None:
+            isp_params = replace(
+                isp_params, frontend=replace(base.frontend, saliency_filter=args.saliency)
+            )
     except ValueError as exc:
         raise BerensonError(f"bad option: {exc}") from None
     faces = faces_from(args.faces)
