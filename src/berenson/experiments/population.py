@@ -747,22 +747,12 @@ def _dask(
     check_refs: Sequence[tuple[list[str], str]] = (),
 ) -> Iterator[tuple[RobotPlan, dict]]:
     try:
-        from distributed import Client, as_completed
+        from distributed import as_completed
     except ImportError:
         raise BerensonError(
             "--scheduler needs dask[distributed] (pip install 'berenson[dask]')"
         ) from None
-    own = isinstance(scheduler, str)
-    if own:
-        _probe(scheduler)
-        try:
-            client = Client(scheduler, timeout=10, set_as_default=False)
-        except (OSError, TimeoutError, MemoryError, ValueError) as exc:
-            raise BerensonError(
-                f"cannot reach the Dask scheduler ({exc})", path=scheduler
-            ) from None
-    else:
-        client = scheduler
+    client, own = connect_scheduler(scheduler)
     try:
         remote = client.scatter(study, broadcast=True, hash=False)
         parts: list[Any] = []
@@ -829,6 +819,21 @@ def _precompute_local(study: Study, todo: Sequence[RobotPlan], workers: int) -> 
 
 
 PROBE_TIMEOUT_S = 3.0
+
+
+def connect_scheduler(scheduler: Any) -> tuple[Any, bool]:
+    """``(client, own)``: a new client of the scheduler at ``tcp://HOST:PORT`` (probed first,
+    so a wrong address fails in one line; ``own`` True: the caller closes it), or the
+    ``distributed.Client`` it was given."""
+    if not isinstance(scheduler, str):
+        return scheduler, False
+    from distributed import Client
+
+    _probe(scheduler)
+    try:
+        return Client(scheduler, timeout=10, set_as_default=False), True
+    except (OSError, TimeoutError, MemoryError, ValueError) as exc:
+        raise BerensonError(f"cannot reach the Dask scheduler ({exc})", path=scheduler) from None
 
 
 def _probe(address: str) -> None:

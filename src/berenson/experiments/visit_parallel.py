@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from berenson.errors import BerensonError
-from berenson.experiments.population import _die_with_parent, _one_cv2_thread, _probe
+from berenson.experiments.population import _die_with_parent, _one_cv2_thread, connect_scheduler
 from berenson.experiments.visit import VisitParams
 from berenson.experiments.workers import tune_worker
 from berenson.io import atomic_open, write_json
@@ -151,22 +151,12 @@ def _dask(
     params: VisitParams, museum: Any, todo: Sequence[int], scheduler: Any
 ) -> Iterator[tuple[int, dict[str, bytes]]]:
     try:
-        from distributed import Client, as_completed
+        from distributed import as_completed
     except ImportError:
         raise BerensonError(
             "--scheduler needs dask[distributed] (pip install 'berenson[dask]')"
         ) from None
-    own = isinstance(scheduler, str)
-    if own:
-        _probe(scheduler)
-        try:
-            client = Client(scheduler, timeout=10, set_as_default=False)
-        except (OSError, TimeoutError) as exc:
-            raise BerensonError(
-                f"cannot reach the Dask scheduler ({exc})", path=scheduler
-            ) from None
-    else:
-        client = scheduler
+    client, own = connect_scheduler(scheduler)
     try:
         # the museum goes to each worker once, not with every task
         remote = client.scatter(museum, broadcast=True, hash=False) if museum is not None else None
