@@ -101,7 +101,33 @@ def test_guard_speed() -> None:
     )
 
 
+def test_laser_seen_from_the_body_centre() -> None:
+    p = ro.ReadoutParams(guard_laser_forward_m=0.2, guard_body_radius_m=0.3)
+    # straight ahead: 0.5 m from the scanner = 0.4 m from the body's front edge
+    a, r = ro.laser_from_centre(np.array([0.0]), np.array([0.5]), p)
+    assert a[0] == pytest.approx(0.0) and r[0] == pytest.approx(0.4)
+    # a thin wall end at (0.16, 0.26) from the centre, touching the body: the scanner sees it
+    # at about 99 degrees (behind its side line), the centre at 58 degrees, 0.005 m off
+    end = np.array([0.16, 0.26])
+    rel = end - [0.2, 0.0]
+    a, r = ro.laser_from_centre(
+        np.array([math.atan2(rel[1], rel[0])]), np.array([math.hypot(*rel)]), p
+    )
+    assert math.degrees(a[0]) == pytest.approx(58.4, abs=0.1)
+    assert r[0] == pytest.approx(math.hypot(*end) - 0.3)
+    assert (
+        ro.guard_speed(np.array([math.atan2(rel[1], rel[0])]), np.array([math.hypot(*rel)]), p)
+        == math.inf
+    )
+    assert ro.guard_speed(a, r, p) == 0.0  # seen from the centre it stops the robot
+    off = ro.ReadoutParams(guard_laser_forward_m=0.0)
+    b, q = ro.laser_from_centre(np.array([1.0]), np.array([0.7]), off)
+    assert b[0] == 1.0 and q[0] == 0.7
+
+
 def test_params_validated() -> None:
+    with pytest.raises(ValueError, match="guard_laser_forward_m"):
+        ro.ReadoutParams(guard_laser_forward_m=0.4, guard_body_radius_m=0.3)
     with pytest.raises(ValueError, match="readout"):
         ro.ReadoutParams(readout="nope")
     with pytest.raises(ValueError, match="max_linear_m_s"):

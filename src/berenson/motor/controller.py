@@ -29,6 +29,7 @@ from berenson.motor.behaviours import (
 from berenson.motor.readout import (
     ReadoutParams,
     guard_speed,
+    laser_from_centre,
     rotation_speed,
     sensor_linear_speed,
 )
@@ -192,7 +193,11 @@ class MotorController:
         activity = nf.output(self.field.u, p.field)
         w = rotation_speed(activity, heading_rad, p.readout)
         v = sensor_linear_speed(angles, act, self.n, p.readout)  # eq. 17
-        v = min(v, guard_speed(angles, ranges, p.readout))
+        n_laser = len(scan.laser_m)
+        la, lr = laser_from_centre(angles[-n_laser:], ranges[-n_laser:], p.readout)
+        g_angles = np.concatenate([angles[:-n_laser], la]) if n_laser else angles
+        g_ranges = np.concatenate([ranges[:-n_laser], lr]) if n_laser else ranges
+        v = min(v, guard_speed(g_angles, g_ranges, p.readout))
         if joystick is not None:
             v *= joystick.speed
         habituating = False

@@ -38,6 +38,13 @@ class ReadoutParams:
         so that no obstacle seen ahead of the side line is reached within this time (eq. 17
         alone lets the round body scrape obstacles beside it).
     guard_stop_m : the guard keeps this clearance from any obstacle.
+    guard_laser_forward_m, guard_body_radius_m : where the laser sits ahead of the body centre
+        and the body's radius (``SensorParams``' defaults). The guard sees each laser reading
+        from the body centre, as the infrared and ultrasonic ones are: a thin wall end beside
+        the front (a doorway jamb, the hall partition's end) that the laser sees at 90-100
+        degrees from its own position is 55-60 degrees from the centre, ahead of the side
+        line, and stops the robot instead of pinning it (issue 13). 0 forward = the laser's
+        own angles and ranges (before issue 13).
     """
 
     rotation_gain: float = 1.5
@@ -48,6 +55,8 @@ class ReadoutParams:
     front_sigma_deg: float = 45.0
     guard_time_s: float = 1.0
     guard_stop_m: float = 0.05
+    guard_laser_forward_m: float = 0.2
+    guard_body_radius_m: float = 0.3
 
     def __post_init__(self) -> None:
         for name in ("rotation_gain", "max_angular_rad_s", "max_linear_m_s", "front_sigma_deg"):
@@ -55,9 +64,11 @@ class ReadoutParams:
                 raise ValueError(f"{name} must be > 0")
         if self.readout not in ("cosine", "gaussian", "raw"):
             raise ValueError("readout must be 'cosine', 'gaussian' or 'raw'")
-        for name in ("readout_sigma_deg", "guard_time_s", "guard_stop_m"):
+        for name in ("readout_sigma_deg", "guard_time_s", "guard_stop_m", "guard_laser_forward_m", "guard_body_radius_m"):  # fmt: skip
             if getattr(self, name) < 0:
                 raise ValueError(f"{name} must be >= 0")
+        if self.guard_laser_forward_m > self.guard_body_radius_m:
+            raise ValueError("guard_laser_forward_m must be within guard_body_radius_m")
 
 
 def _smooth(activity: np.ndarray, sigma_deg: float) -> np.ndarray:
@@ -185,3 +196,23 @@ def guard_speed(
         return math.inf
     room = np.maximum(r[ahead] - params.guard_stop_m, 0.0)
     return float((room / (c[ahead] * params.guard_time_s)).min())
+
+
+def laser_from_centre(
+    angles_rad: np.ndarray, ranges_m: np.ndarray, params: ReadoutParams = ReadoutParams()
+) -> tuple[np.ndarray, np.ndarray]:
+    """Laser readings (angles and ranges from the scanner) as seen from the body centre.
+
+    Returns the angle of each hit point from the centre and its distance from the body's
+    edge along that angle (how the infrared and ultrasonic sensors, on the edge, measure),
+    for :func:`guard_speed`. With ``guard_laser_forward_m`` = 0 the readings come back as
+    they are.
+    """
+    a = np.asarray(angles_rad, dtype=float)
+    r = np.asarray(ranges_m, dtype=float)
+    f = params.guard_laser_forward_m
+    if f == 0:
+        return a, r
+    x = f + r * np.cos(a)
+    y = r * np.sin(a)
+    return np.arctan2(y, x), np.maximum(np.hypot(x, y) - params.guard_body_radius_m, 0.0)
