@@ -235,6 +235,24 @@ def _items(kind: str, source: Path | None, n_targets: int, params: MultiParams,
     return items
 
 
+def finish_scene_set(
+    out: Path,
+    json_path: Path,
+    meta: dict,
+    objects: tuple[SceneObject, ...],
+    learn_rows: list[tuple],
+    test_rows: list[tuple],
+) -> SceneSet:
+    """Write a multi-object set's two CSVs, then its metadata marked complete (last, so an
+    interrupted build is never taken for a finished one); the :class:`SceneSet`."""
+    write_text(out / "learn.csv", _csv(learn_rows, CSV_HEADER[:5]))
+    write_text(out / "test.csv", _csv(test_rows, CSV_HEADER))
+    meta.update({"complete": True, "n_learn": len(learn_rows), "n_test": len(test_rows)})
+    write_json(json_path, meta)
+    return SceneSet(out, out / "learn.csv", out / "test.csv", json_path, objects,
+                    len(learn_rows), len(test_rows), LABELS)  # fmt: skip
+
+
 def _csv(rows: list[tuple], header: Sequence[str]) -> str:
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
@@ -344,12 +362,7 @@ def build_multi_scenes(
                 test_rows.append((rel, t.label, float(centres[0][0]), float(centres[0][1]),
                                   t.name, t.name, case, others))  # fmt: skip
                 advance()
-    write_text(out / "learn.csv", _csv(learn_rows, CSV_HEADER[:5]))
-    write_text(out / "test.csv", _csv(test_rows, CSV_HEADER))
-    meta.update({"complete": True, "n_learn": len(learn_rows), "n_test": len(test_rows)})
-    write_json(json_path, meta)
-    return SceneSet(out, out / "learn.csv", out / "test.csv", json_path, objects,
-                    len(learn_rows), len(test_rows), LABELS)  # fmt: skip
+    return finish_scene_set(out, json_path, meta, objects, learn_rows, test_rows)
 
 
 __all__ = ["CSV_HEADER", "FORMAT_VERSION", "KINDS", "MultiParams", "build_multi_scenes", "clutter"]

@@ -22,8 +22,8 @@ from berenson import __version__
 from berenson._rng import RngLike, as_generator
 from berenson.errors import BerensonError
 from berenson.experiments.scenes import SceneObject, SceneSet, _prepare_out, _progress
-from berenson.experiments.scenes_multi import CSV_HEADER, LABELS, _csv
-from berenson.io import write_image, write_json, write_text
+from berenson.experiments.scenes_multi import LABELS, finish_scene_set
+from berenson.io import write_image, write_json
 
 FORMAT_VERSION = 1
 
@@ -127,12 +127,7 @@ def build_museum_scenes(
                               f"{t.centre_px[1]:.1f}" for t in others)  # fmt: skip
             test_rows.append((rel, value, float(tx), float(ty), a.id, a.id, case, listed))
             advance()
-    write_text(out / "learn.csv", _csv(learn_rows, CSV_HEADER[:5]))
-    write_text(out / "test.csv", _csv(test_rows, CSV_HEADER))
-    meta.update({"complete": True, "n_learn": len(learn_rows), "n_test": len(test_rows)})
-    write_json(json_path, meta)
-    return SceneSet(out, out / "learn.csv", out / "test.csv", json_path, objects,
-                    len(learn_rows), len(test_rows), LABELS)  # fmt: skip
+    return finish_scene_set(out, json_path, meta, objects, learn_rows, test_rows)
 
 
 __all__ = ["FORMAT_VERSION", "build_museum_scenes"]
