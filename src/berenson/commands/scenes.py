@@ -111,7 +111,7 @@ def run(args: argparse.Namespace) -> int:
     if any(not s for s in labels):
         raise BerensonError(f"empty label in {args.labels!r}", path="--labels")
     if args.kind == "museum":
-        from berenson.experiments.scenes_museum import build_museum_scenes
+        from berenson.experiments.scenes.museum import build_museum_scenes
 
         if args.labels != DEFAULT_LABELS or args.source or args.param:
             raise BerensonError("--kind museum takes no --labels, --source or --param")
@@ -121,7 +121,7 @@ def run(args: argparse.Namespace) -> int:
         )  # fmt: skip
         return _done(scenes, args)
     if args.kind.startswith("multi"):
-        from berenson.experiments.scenes_multi import MultiParams, build_multi_scenes
+        from berenson.experiments.scenes.multi import MultiParams, build_multi_scenes
 
         if args.labels != DEFAULT_LABELS:
             raise BerensonError("the multi kinds use the four emotional values", path="--labels")

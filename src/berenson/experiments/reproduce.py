@@ -133,7 +133,7 @@ def scenes_for(kind: str, out_dir: Path, *, data_dir: Path | None, seed: int,
 def _multi_scenes_for(kind: str, out_dir: Path, *, data_dir: Path | None, seed: int,
                       test_per_object: int, progress: bool) -> Path:  # fmt: skip
     """:func:`scenes_for` for the multi-object kinds (6 targets, 10 learning images each)."""
-    from berenson.experiments.scenes_multi import FORMAT_VERSION, MultiParams, build_multi_scenes
+    from berenson.experiments.scenes.multi import FORMAT_VERSION, MultiParams, build_multi_scenes
 
     source = None
     if kind == "multi-paintings":
@@ -166,7 +166,7 @@ def _multi_scenes_for(kind: str, out_dir: Path, *, data_dir: Path | None, seed: 
 
 def _museum_scenes_for(out_dir: Path, *, seed: int, test_per_object: int, progress: bool) -> Path:
     """:func:`scenes_for` for the museum's rendered views (13 x ``test_per_object`` tests)."""
-    from berenson.experiments.scenes_museum import FORMAT_VERSION, build_museum_scenes
+    from berenson.experiments.scenes.museum import FORMAT_VERSION, build_museum_scenes
 
     target = out_dir / f"scenes-museum-seed{seed}-t{test_per_object}"
     meta = target / "scenes.json"

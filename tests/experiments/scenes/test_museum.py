@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from berenson.errors import BerensonError
-from berenson.experiments.scenes_museum import build_museum_scenes
+from berenson.experiments.scenes.museum import build_museum_scenes
 from berenson.io import read_image
 
 

@@ -37,18 +37,14 @@ import numpy as np
 from berenson import __version__
 from berenson._rng import RngLike, as_generator
 from berenson.errors import BerensonError
-from berenson.experiments.scenes import (
-    BUILTIN_TEXTURES,
-    SceneObject,
-    SceneSet,
+from berenson.experiments.scenes.build import _check_counts, _prepare_out, _progress
+from berenson.experiments.scenes.compose import frame_painting
+from berenson.experiments.scenes.params import BUILTIN_TEXTURES, SceneObject, SceneSet
+from berenson.experiments.scenes.sources import (
     _builtin_artworks,
-    _check_counts,
     _folder_artworks,
-    _prepare_out,
-    _progress,
     _texture_from,
     builtin_image,
-    frame_painting,
 )
 from berenson.io import write_image, write_json, write_text
 

@@ -11,7 +11,7 @@ import pytest
 
 from berenson.errors import BerensonError
 from berenson.experiments.annotations import read_annotations
-from berenson.experiments.scenes_multi import CSV_HEADER, MultiParams, build_multi_scenes, clutter
+from berenson.experiments.scenes.multi import CSV_HEADER, MultiParams, build_multi_scenes, clutter
 from berenson.io import read_image
 
 

@@ -21,8 +21,9 @@ import numpy as np
 from berenson import __version__
 from berenson._rng import RngLike, as_generator
 from berenson.errors import BerensonError
-from berenson.experiments.scenes import SceneObject, SceneSet, _prepare_out, _progress
-from berenson.experiments.scenes_multi import LABELS, finish_scene_set
+from berenson.experiments.scenes.build import _prepare_out, _progress
+from berenson.experiments.scenes.multi import LABELS, finish_scene_set
+from berenson.experiments.scenes.params import SceneObject, SceneSet
 from berenson.io import write_image, write_json
 
 FORMAT_VERSION = 1

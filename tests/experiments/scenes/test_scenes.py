@@ -491,7 +491,8 @@ def test_each_image_has_its_own_generator(tmp_path: Path, kind: str) -> None:
 
 
 def test_same_hanging_is_the_default_and_keeps_each_painting_on_its_wall() -> None:
-    from berenson.experiments.scenes import _builtin_artworks, _WallBuilder
+    from berenson.experiments.scenes.builders import _WallBuilder
+    from berenson.experiments.scenes.sources import _builtin_artworks
 
     assert SceneParams().same_hanging is True and SceneParams().same_place is False
     arts = _builtin_artworks()
@@ -505,7 +506,8 @@ def test_same_hanging_is_the_default_and_keeps_each_painting_on_its_wall() -> No
 
 
 def test_coil_same_place_moves_the_whole_place_with_the_object(tmp_path: Path) -> None:
-    from berenson.experiments.scenes import _coil_objects, _CoilBuilder
+    from berenson.experiments.scenes.builders import _CoilBuilder
+    from berenson.experiments.scenes.sources import _coil_objects
 
     _write_coil(tmp_path / "coil", 6)
     objs = _coil_objects(tmp_path / "coil")
@@ -524,7 +526,8 @@ def test_coil_same_place_moves_the_whole_place_with_the_object(tmp_path: Path) -
 def test_coil_same_place_parallax_of_an_orbiting_camera(tmp_path: Path) -> None:
     import math
 
-    from berenson.experiments.scenes import _coil_objects, _CoilBuilder
+    from berenson.experiments.scenes.builders import _CoilBuilder
+    from berenson.experiments.scenes.sources import _coil_objects
 
     _write_coil(tmp_path / "coil", 3)
     objs = _coil_objects(tmp_path / "coil")
@@ -545,7 +548,8 @@ def test_coil_same_place_parallax_of_an_orbiting_camera(tmp_path: Path) -> None:
 
 
 def test_coil_same_place_neighbours_orbit_turn_and_scale(tmp_path: Path) -> None:
-    from berenson.experiments.scenes import _coil_objects, _CoilBuilder, _Place
+    from berenson.experiments.scenes.builders import _CoilBuilder, _Place
+    from berenson.experiments.scenes.sources import _coil_objects
 
     _write_coil(tmp_path / "coil", 3)
     objs = _coil_objects(tmp_path / "coil")
