@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import pytest
 
 from _population import SMALL, STANDIN
@@ -40,3 +42,17 @@ def test_out_dir_of_another_run_is_refused(study, tmp_path):
     pop.run_population(study, SMALL, spec=STANDIN, rng=2, out_dir=tmp_path)
     with pytest.raises(BerensonError, match="different run"):
         pop.run_population(study, SMALL, spec=STANDIN, rng=3, out_dir=tmp_path)
+
+
+def test_a_record_with_impossible_iterations_is_recomputed(study, tmp_path):
+    """An iteration outside -1, 1..n_points (a digest recomputed after editing it) is not
+    resumed from: the statistics count iterations into 1..cap."""
+    res = pop.run_population(study, SMALL, spec=STANDIN, rng=5, out_dir=tmp_path)
+    plan = res.plans[1]
+    f = pop.robot_path(tmp_path, plan.index)
+    for bad in (0, SMALL.n_points + 1, -2):
+        rec = json.loads(f.read_text())
+        rec["iterations_t2"][0] = bad
+        rec = pop._stored_record({k: v for k, v in rec.items() if k != "digest"})
+        assert "values other than -1 or 1..40" in pop.record_problem(rec, res.study, plan)
+    assert pop.record_problem(json.loads(f.read_text()), res.study, plan) is None

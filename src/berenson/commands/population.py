@@ -103,6 +103,7 @@ def run(args: argparse.Namespace) -> int:
     from berenson.errors import BerensonError
     from berenson.experiments import population as pop
     from berenson.experiments.population_report import clean_json, write_report
+    from berenson.experiments.population_stream import analyse_folder, analyse_records
     from berenson.io import write_json, write_text
 
     try:
@@ -175,12 +176,20 @@ def run(args: argparse.Namespace) -> int:
             max_retries=args.retries,
             progress=not args.quiet,
             t2_teacher=None if face is None else population_teacher(face),
+            keep_records=folder is None,  # with a folder the records stay there only
         )
-        summary = pop.analyse(result)
+        # the statistics in one pass over the records (the folder's, read one at a time)
+        run_info = {"resumed": result.resumed, "retried": result.retried,
+                    "seconds": result.seconds}  # fmt: skip
+        if folder is None:
+            summary, per_image = analyse_records(result.robots, result.study, **run_info)
+        else:
+            summary, per_image = analyse_folder(folder, result.study, result.plans,
+                                                csv_folder=folder, **run_info)  # fmt: skip
         summary["seed"] = args.seed
         summary.update({"teacher": "mouse"} if face is None else face.summary())
         if folder is not None:
-            write_report(summary, pop.iteration_matrices(result), folder)
+            write_report(summary, per_image, folder)
         if name:
             print(f"--- {name} = {value}")
             summary["sweep"] = {"field": name, "value": value}

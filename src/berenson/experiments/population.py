@@ -92,6 +92,7 @@ def run_population(
     progress: bool = False,
     check_files: bool = True,
     t2_teacher: Callable[[Study, Sequence[RobotPlan]], dict[int, tuple[str, ...]]] | None = None,
+    keep_records: bool = True,
 ) -> PopulationResult:
     """Run the whole study; robots run in parallel and are saved as each finishes.
 
@@ -116,9 +117,15 @@ def run_population(
     t2_teacher
         Who teaches the T2 images instead of their labels (the face teacher): called with
         the study and the plans, returns each relabelled robot's T2 values.
+    keep_records
+        False (with ``out_dir``): the records stay in the folder only, ``robots`` is empty
+        and memory does not grow with the robots; analyse them with
+        :func:`berenson.experiments.population_stream.analyse_folder`.
     """
     if workers < 1:
         raise BerensonError(f"workers must be >= 1, got {workers}")
+    if not keep_records and out_dir is None:
+        raise ValueError("keep_records=False needs an out_dir (where the records are kept)")
     t0 = time.perf_counter()
     study, plans = plan_study(data, params, spec=spec, rng=rng)
     if t2_teacher is not None:
@@ -134,19 +141,19 @@ def run_population(
         for refs, where in check_refs:
             check_images(refs, where=where)
     out = Path(out_dir) if out_dir is not None else None
-    done: dict[int, dict] = {}
+    done: dict[int, dict | None] = {}
     if out is not None:
-        done = _load_finished(out, study, plans)
+        done = _load_finished(out, study, plans, keep=keep_records)
         _write_manifest(out, study, plans)
     todo = [p for p in plans if p.index not in done]
     stats = {"retried": 0}
     result = PopulationResult(study, plans, resumed=len(done))
     try:
         _run(study, todo, out, done, workers, scheduler, max_retries, stats, progress, len(plans),
-             check_refs if scheduler is not None else [])  # fmt: skip
+             check_refs if scheduler is not None else [], keep=keep_records)  # fmt: skip
     finally:
         _PRELOADED.clear()
-    result.robots = [done[p.index] for p in plans]
+    result.robots = [done[p.index] for p in plans] if keep_records else []
     result.retried = stats["retried"]
     result.seconds = time.perf_counter() - t0
     return result
@@ -156,7 +163,7 @@ def _run(
     study: Study,
     todo: Sequence[RobotPlan],
     out: Path | None,
-    done: dict[int, dict],
+    done: dict[int, dict | None],
     workers: int,
     scheduler: Any,
     max_retries: int,
@@ -164,6 +171,8 @@ def _run(
     progress: bool,
     total: int,
     check_refs: Sequence[tuple[list[str], str]] = (),
+    *,
+    keep: bool = True,
 ) -> None:
     with contextlib.ExitStack() as stack:
         tick = stack.enter_context(_progress(progress, total, total - len(todo)))
@@ -178,7 +187,7 @@ def _run(
         for plan, rec in it:
             if out is not None:
                 write_json(robot_path(out, plan.index), _stored_record(rec))
-            done[plan.index] = rec
+            done[plan.index] = rec if keep else None
             tick()
 
 

@@ -143,10 +143,15 @@ def mad_rows(out: dict[str, Any]) -> tuple[list[str], list[list[Any]]]:
 
 
 def write_report(
-    out: dict[str, Any], mats: dict[str, np.ndarray], folder: str | os.PathLike[str]
+    out: dict[str, Any], mats: dict[str, Any], folder: str | os.PathLike[str]
 ) -> dict[str, Path]:
     """Write results.json, the tables (CSV + markdown), per-image iterations, the plots and
-    an HTML page into ``folder``; returns what was written."""
+    an HTML page into ``folder``; returns what was written.
+
+    ``mats``: each population's (robots, images) raw iterations, or its per-image statistics
+    (:class:`~berenson.experiments.population_stream.ImageStats`) from a streamed analysis,
+    which wrote the ``iterations_*.csv`` files itself as it read the robots.
+    """
     f = Path(folder)
     written: dict[str, Path] = {}
     write_json(f / "results.json", clean_json(out))
@@ -179,6 +184,8 @@ def write_report(
     written["markdown"] = f / "tables.md"
     cap = out["cap"]
     for pop, m in mats.items():
+        if not isinstance(m, np.ndarray):
+            continue  # statistics of a streamed run: its iterations CSVs are written
         header = ["robot", *[f"img{j}" for j in range(m.shape[1])]]
         rows = [[i, *row.tolist()] for i, row in enumerate(m)]
         write_text(f / f"iterations_{pop}.csv", _csv(header, rows))
@@ -188,7 +195,7 @@ def write_report(
     return written
 
 
-def write_figures(mats: dict[str, np.ndarray], cap: int, folder: Path) -> dict[str, Path]:
+def write_figures(mats: dict[str, Any], cap: int, folder: Path) -> dict[str, Path]:
     """Write :func:`plot_mean_iterations`, :func:`plot_min_iterations` and :func:`plot_mad`
     into ``folder``; their paths."""
     folder = Path(folder)
@@ -203,25 +210,27 @@ def write_figures(mats: dict[str, np.ndarray], cap: int, folder: Path) -> dict[s
 _POP_COLOURS = {"P": "#7f7f7f", "P1": "#1f4fe0", "P2": "#e41a1c"}
 
 
-def _capped(mats: dict[str, np.ndarray], cap: int) -> dict[str, np.ndarray]:
-    from berenson.experiments.population_stats import capped
+def _per_image(mats: dict[str, Any], cap: int) -> dict[str, Any]:
+    """Each population's per-image statistics: given (ImageStats), or of its matrix."""
+    from berenson.experiments.population_stream import ImageStats
 
-    return {p: capped(m, cap) for p, m in mats.items()}
+    return {p: m if isinstance(m, ImageStats) else ImageStats.from_matrix(m, cap)
+            for p, m in mats.items()}  # fmt: skip
 
 
-def plot_mean_iterations(mats: dict[str, np.ndarray], cap: int,
+def plot_mean_iterations(mats: dict[str, Any], cap: int,
                          path: str | os.PathLike[str] | None = None, *,
                          ax: Any | None = None) -> Any:  # fmt: skip
     """Figures 16/18: mean of the per-image average iteration per population, with the
     table's deviation as error bar, on ``ax`` if given; the figure (saved if ``path``)."""
     from berenson.plotting import figure_axes, save_figure
 
-    its = _capped(mats, cap)
+    its = _per_image(mats, cap)
     fig, ax = figure_axes(ax, figsize=(4.5, 3.5))
     # bar: mean over images of the robots' average; error bar: the table's "Deviation"
     # (mean over images of the SD across robots), the diversity the seed compares
-    means = [its[p].mean(axis=0).mean() for p in POPS]
-    devs = [its[p].std(axis=0, ddof=1).mean() if its[p].shape[0] > 1 else 0.0 for p in POPS]
+    means = [its[p].mean.mean() for p in POPS]
+    devs = [its[p].sd.mean() for p in POPS]
     ax.bar(POPS, means, yerr=devs, color=[_POP_COLOURS[p] for p in POPS], capsize=6)
     ax.set_ylabel("iteration of matching")
     ax.set_title("Mean iteration and deviation (cf. Fig. 16/18)")
@@ -230,16 +239,16 @@ def plot_mean_iterations(mats: dict[str, np.ndarray], cap: int,
     return fig
 
 
-def plot_min_iterations(mats: dict[str, np.ndarray], cap: int,
+def plot_min_iterations(mats: dict[str, Any], cap: int,
                         path: str | os.PathLike[str] | None = None, *,
                         ax: Any | None = None) -> Any:  # fmt: skip
     """Figures 17/19: mean of the per-image minimum iteration per population, on ``ax`` if
     given; the figure (saved if ``path``)."""
     from berenson.plotting import figure_axes, save_figure
 
-    its = _capped(mats, cap)
+    its = _per_image(mats, cap)
     fig, ax = figure_axes(ax, figsize=(4.5, 3.5))
-    ax.bar(POPS, [its[p].min(axis=0).mean() for p in POPS], color=[_POP_COLOURS[p] for p in POPS])
+    ax.bar(POPS, [its[p].minimum.mean() for p in POPS], color=[_POP_COLOURS[p] for p in POPS])
     ax.set_ylabel("mean of per-image minimum iteration")
     ax.set_title("Mean of the minimum iteration (cf. Fig. 17/19)")
     if path is not None:
@@ -247,16 +256,15 @@ def plot_min_iterations(mats: dict[str, np.ndarray], cap: int,
     return fig
 
 
-def plot_mad(mats: dict[str, np.ndarray], cap: int, path: str | os.PathLike[str] | None = None,
+def plot_mad(mats: dict[str, Any], cap: int, path: str | os.PathLike[str] | None = None,
              *, ax: Any | None = None) -> Any:  # fmt: skip
     """Per-image MAD of P1 against P2 (the diversity per test image), on ``ax`` if given;
     the figure (saved if ``path``)."""
-    from berenson.experiments.population_stats import mad
     from berenson.plotting import figure_axes, save_figure
 
-    its = _capped(mats, cap)
+    its = _per_image(mats, cap)
     fig, ax = figure_axes(ax, figsize=(4.5, 4))
-    m1, m2 = mad(its["P1"], axis=0), mad(its["P2"], axis=0)
+    m1, m2 = its["P1"].mad, its["P2"].mad
     ax.scatter(m1, m2, s=14, color="#333333")
     top = max(float(np.max(m1, initial=0)), float(np.max(m2, initial=0)), 1.0)
     ax.plot([0, top], [0, top], color="#999999", lw=1)

@@ -7,7 +7,7 @@ import hashlib
 import json
 import logging
 import math
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import asdict
 from pathlib import Path
 from typing import Any
@@ -28,7 +28,11 @@ def robot_path(out_dir: Path, index: int) -> Path:
     return out_dir / "robots" / f"robot_{index:06d}.json"
 
 
-def _load_finished(out_dir: Path, study: Study, plans: Sequence[RobotPlan]) -> dict[int, dict]:
+def _load_finished(
+    out_dir: Path, study: Study, plans: Sequence[RobotPlan], *, keep: bool = True
+) -> dict[int, dict | None]:
+    """The valid finished robots of this run in ``out_dir`` (their records, or None each
+    when not ``keep``); a folder of another run is refused."""
     manifest = out_dir / "manifest.json"
     if manifest.exists():
         try:
@@ -42,21 +46,47 @@ def _load_finished(out_dir: Path, study: Study, plans: Sequence[RobotPlan]) -> d
                 "holds a different run (other data, options or seed): use another --out or --fresh",
                 path=out_dir,
             )
-    done: dict[int, dict] = {}
+    done: dict[int, dict | None] = {}
     for plan in plans:
         f = robot_path(out_dir, plan.index)
         if not f.exists():
             continue
-        try:
-            rec = json.loads(f.read_text(encoding="utf-8"))
-        except (OSError, ValueError):  # JSONDecodeError and UnicodeDecodeError
-            rec = None
-        problem = record_problem(rec, study, plan)
+        rec, problem = read_record(out_dir, study, plan)
         if problem is None:
-            done[plan.index] = {k: v for k, v in rec.items() if k != "digest"}
+            done[plan.index] = rec if keep else None
         else:
             _log.warning("%s: %s; this robot is recomputed", f, problem)
     return done
+
+
+def read_record(out_dir: Path, study: Study, plan: RobotPlan) -> tuple[dict | None, str | None]:
+    """``(record, None)`` for robot ``plan``'s valid result in ``out_dir`` (without its
+    digest), else ``(None, why not)``."""
+    f = robot_path(out_dir, plan.index)
+    try:
+        rec = json.loads(f.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        return None, "no result yet"
+    except (OSError, ValueError):  # JSONDecodeError and UnicodeDecodeError
+        rec = None
+    problem = record_problem(rec, study, plan)
+    if problem is not None:
+        return None, problem
+    return {k: v for k, v in rec.items() if k != "digest"}, None
+
+
+def iter_records(out_dir: Path, study: Study, plans: Sequence[RobotPlan]) -> Iterator[dict]:
+    """Every robot's result in ``out_dir``, in robot order, read one at a time (the
+    statistics of a run of any size never hold all of them); a missing or invalid one is a
+    one-line error."""
+    for plan in plans:
+        rec, problem = read_record(out_dir, study, plan)
+        if rec is None:
+            raise BerensonError(
+                f"robot {plan.index} has no valid result ({problem}): rerun to complete it",
+                path=robot_path(out_dir, plan.index),
+            )
+        yield rec
 
 
 def _record_digest(rec: dict[str, Any]) -> str:
@@ -75,7 +105,8 @@ def record_problem(rec: Any, study: Study, plan: RobotPlan) -> str | None:
     """Why a robot result file cannot be resumed from (None if it can).
 
     It must be a JSON object of this version and run (fingerprint), for this robot (index,
-    role, day, database sizes), its iteration lists one integer per test image, every number
+    role, day, database sizes), its iteration lists one integer per test image (-1 or
+    1..n_points), every number
     finite, and its digest must match its content (a tampered file is recomputed).
     """
     if not isinstance(rec, dict):
@@ -95,6 +126,8 @@ def record_problem(rec: Any, study: Study, plan: RobotPlan) -> str | None:
         if not (isinstance(it, list) and len(it) == n
                 and all(isinstance(v, int) and not isinstance(v, bool) for v in it)):  # fmt: skip
             return f"{key} is not a list of {n} integers"
+        if any(v < -1 or v == 0 or v > study.params.n_points for v in it):
+            return f"{key} has values other than -1 or 1..{study.params.n_points}"
     for key in ("lab_before", "t2_after", "lab_after", "seconds"):
         v = rec.get(key)
         if v is not None and not (isinstance(v, int | float) and math.isfinite(v)):
