@@ -8,7 +8,7 @@ Starts a LocalCluster (one thread per worker process, ``--memory-limit`` per wor
 127.0.0.1), runs ``berenson population --robots N --scheduler ADDRESS --out DIR`` against it
 (the robots are streamed to ``DIR/robots/`` as they finish; a killed run rerun with the same
 options resumes), then prints and writes ``DIR/scale.json``: wall time, seconds per robot,
-the peak resident memory of every process (``ru_maxrss``: this process, which holds the
+the machine's load averages at the start and end, the peak resident memory of every process (``ru_maxrss``: this process, which holds the
 client, the scheduler and the nannies, and each worker) and their sum, and the projection for ``--project`` robots on the same
 cores. Extra arguments after ``--`` go to ``berenson population``.
 """
@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+import os
 import resource
 import sys
 import time
@@ -58,10 +59,12 @@ def main(argv: list[str] | None = None) -> int:
         client.wait_for_workers(args.workers)
         out = Path(args.out)
         before = len(list((out / "robots").glob("robot_*.json"))) if out.is_dir() else 0
+        load_start = os.getloadavg()
         t0 = time.perf_counter()
         rc = berenson(["population", "--robots", str(args.robots), "--scheduler",
                        cluster.scheduler_address, "--out", str(out), *rest])  # fmt: skip
         wall = time.perf_counter() - t0
+        load_end = os.getloadavg()
         workers = client.run(_peak_rss_mb)
     if rc != 0:
         return rc
@@ -76,6 +79,10 @@ def main(argv: list[str] | None = None) -> int:
         "workers": args.workers,
         "memory_limit_per_worker": args.memory_limit,
         "wall_s": round(wall, 1),
+        "load_average_1_5_15_min": {
+            "start": [round(v, 2) for v in load_start],
+            "end": [round(v, 2) for v in load_end],
+        },
         "s_per_robot": round(per_robot, 3),
         "core_s_per_robot": round(per_robot * args.workers, 3),
         "peak_rss_mb": {
