@@ -335,17 +335,20 @@ def run_population_entry(
     ``first_test``: the dev study's 18-image first test (Table 2, Figs. 16-17)."""
     from berenson.experiments import population as pop
     from berenson.experiments.population_report import write_report as write_population
+    from berenson.experiments.population_stream import analyse_folder
 
     first = first_test and kind == "dev"
     data = population_data(kind, data_dir, first_test=first)
     folder = out_dir / f"population-{kind}{'-first' if first else ''}-seed{seed}"
     result = pop.run_population(data, pop.PopulationParams(), rng=seed, out_dir=folder,
-                                workers=workers, progress=progress)  # fmt: skip
-    summary = pop.analyse(result)
+                                workers=workers, progress=progress, keep_records=False)  # fmt: skip
+    summary, per_image = analyse_folder(folder, result.study, result.plans, csv_folder=folder,
+                                        resumed=result.resumed, retried=result.retried,
+                                        seconds=result.seconds)  # fmt: skip
     summary["seed"] = seed
     if first_test:
         summary["seed_table"] = "table2"  # the seeds' numbers beside ours: the first test
-    write_population(summary, pop.iteration_matrices(result), folder)
+    write_population(summary, per_image, folder)
     return summary, folder
 
 
