@@ -130,11 +130,46 @@ def test_teaching_poses_centre_the_artwork(museum) -> None:
         ({"fill_fraction": 1.5}, "fill_fraction"),
         ({"teach_distances_m": ()}, "teach_distances_m"),
         ({"brain_model": "xm"}, "brain_model"),
+        ({"neutral_views_at": "walls"}, "neutral_views_at"),
     ],
 )
 def test_params_validated(kw: dict, field: str) -> None:
     with pytest.raises(ValueError, match=field):
         V.VisitParams(**kw)
+
+
+class _Recorder:
+    """A stand-in brain that records what it is taught."""
+
+    def __init__(self) -> None:
+        self.taught: list[tuple[str, int]] = []
+
+    def learn(self, image, label, centre=None) -> None:
+        self.taught.append((label, hash(np.asarray(image).tobytes())))
+
+
+def test_neutral_views_do_not_follow_the_route(museum) -> None:
+    from dataclasses import replace
+
+    from berenson.world.geometry import points_in_polygon
+
+    other = replace(museum, route=museum.route[::-1] + 0.5, _cache={})
+    judged = {a.id: "positive" for a in museum.artworks[:2]}
+    taught = {}
+    for at in ("rooms", "route"):
+        p = replace(FAST, neutral_views=6, neutral_views_at=at)
+        for name, m in (("default", museum), ("other", other)):
+            rec = _Recorder()
+            V.teach(rec, m, judged, p, rng=3)
+            assert [lab for lab, _ in rec.taught].count("neutral") == 6
+            taught[at, name] = rec.taught
+    assert taught["rooms", "default"] == taught["rooms", "other"]  # route-free since issue 13
+    assert taught["route", "default"] != taught["route", "other"]  # before: drawn near waypoints
+    rooms = V.neutral_view_places(museum, "rooms")
+    g = np.random.default_rng(0)
+    for k in range(9):  # each room in turn
+        x, y = V._neutral_view_place(rooms, k, "rooms", g)
+        assert points_in_polygon(np.array([[x, y]]), museum.rooms[k % 3].polygon)[0]
 
 
 def test_report_files(result, tmp_path) -> None:

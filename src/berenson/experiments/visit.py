@@ -44,6 +44,9 @@ class VisitParams:
     snapshots : camera snapshots kept for the report.
     neutral_views : views with no artwork (walls, floor, benches) the operator teaches as
         neutral (MODEL section 3: "the operator can speed the neutral association up").
+    neutral_views_at : where those views are taken: ``"rooms"`` (default since issue 13)
+        = anywhere in the museum's rooms, each room in turn, so a change of route does not
+        change what the robot learns; ``"route"`` = near the route's waypoints (before).
     habituation : stop in front of liked artworks for a while (the seeds' future work; on by
         default since issue 13: it helps the robot move on through the museum).
     observers : the simulated visitors who watch the visit (readability, RO-MAN Table V).
@@ -60,6 +63,7 @@ class VisitParams:
     sample_hz: float = 5.0
     snapshots: int = 6
     neutral_views: int = 16
+    neutral_views_at: str = "rooms"
     motor: MotorParams = dc_field(default_factory=MotorParams)
     head: HeadParams = dc_field(default_factory=HeadParams)
     habituation: bool = True
@@ -69,6 +73,8 @@ class VisitParams:
     def __post_init__(self) -> None:
         if self.brain_model not in ("nm", "om"):
             raise ValueError("brain_model must be 'nm' or 'om'")
+        if self.neutral_views_at not in ("rooms", "route"):
+            raise ValueError("neutral_views_at must be 'rooms' or 'route'")
         for name in ("visit_s", "vision_hz", "near_m", "sample_hz"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v > 0):
@@ -153,14 +159,13 @@ def teach(
             centre = truth[0].centre_px if truth else None
             brain.learn(frame.image, judgements[a.id], centre=centre)
             n += 1
-    route = np.asarray(museum.route, dtype=float).reshape(-1, 2)
     tries = 0
     taught_neutral = 0
-    while (
-        taught_neutral < params.neutral_views and len(route) and tries < 20 * params.neutral_views
-    ):
+    max_tries = 20 * params.neutral_views
+    where = neutral_view_places(museum, params.neutral_views_at)
+    while taught_neutral < params.neutral_views and where and tries < max_tries:
         tries += 1
-        x, y = route[int(g.integers(len(route)))] + g.normal(0.0, 0.5, 2)
+        x, y = _neutral_view_place(where, taught_neutral, params.neutral_views_at, g)
         pose = Pose(float(x), float(y), float(g.uniform(-math.pi, math.pi)))
         try:
             museum.check_pose(pose)
@@ -173,6 +178,36 @@ def teach(
         taught_neutral += 1
         n += 1
     return n
+
+
+def neutral_view_places(museum: Any, at: str) -> list[np.ndarray]:
+    """Where neutral views may be taken: the route's waypoints (``at="route"``) or the
+    museum's room polygons (``"rooms"``; the outline when it has no rooms)."""
+    if at == "route":
+        route = np.asarray(museum.route, dtype=float).reshape(-1, 2)
+        return [route] if len(route) else []
+    if museum.rooms:
+        return [np.asarray(r.polygon, dtype=float) for r in museum.rooms]
+    return [np.asarray(museum.outline, dtype=float)]
+
+
+def _neutral_view_place(
+    where: list[np.ndarray], k: int, at: str, g: np.random.Generator
+) -> tuple[float, float]:
+    """A candidate place for the ``k``-th neutral view (checked by the caller)."""
+    from berenson.world.geometry import points_in_polygon
+
+    if at == "route":
+        route = where[0]
+        x, y = route[int(g.integers(len(route)))] + g.normal(0.0, 0.5, 2)
+        return float(x), float(y)
+    poly = where[k % len(where)]  # each room in turn
+    lo, hi = poly.min(axis=0), poly.max(axis=0)
+    for _ in range(50):  # a point of the bounding box inside the polygon
+        p = g.uniform(lo, hi)
+        if points_in_polygon(p[None, :], poly)[0]:
+            break
+    return float(p[0]), float(p[1])
 
 
 def learned_values(brain: Any, museum: Any, rng: RngLike = None) -> dict[str, str]:
@@ -468,6 +503,8 @@ def run_visit(
         "vision_frames": n_vision,
         "habituation": params.habituation,
         "habituation_stops": ctrl.stops,
+        "route_detours": ctrl.route.detours,
+        "route_skips": ctrl.route.skips,
         "behaviours_off": _behaviours_off(params.motor),
         "taught_views": n_views,
         "taught": judgements,

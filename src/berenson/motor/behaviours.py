@@ -45,6 +45,12 @@ class BehaviourParams:
     repulsion_sigma_deg : width of the negative bump put at a disliked artwork's direction.
     route_gain : amplitude at the compass heading of the next waypoint.
     waypoint_radius_m : a waypoint counts as reached within this distance.
+    route_stall_s, route_stall_progress_m : a waypoint the route phase has not brought the
+        robot ``route_stall_progress_m`` nearer to for ``route_stall_s`` seconds of route
+        following is not reachable straight (a wall between, a local minimum against the
+        obstacles' repulsion): the follower heads back to the waypoint before it, then tries
+        again from there; stalled on the way back, or stalled again on that waypoint after
+        coming back, it gives the waypoint up and goes on to the next (issue 13). ``route_stall_s=0`` turns this off (before issue 13).
     exploration_gain, exploration_tau_s, exploration_sd_deg : strength of the wandering heading,
         and the time constant and spread (deg/s) of its random turning speed.
     obstacle_gain, obstacle_sigma_deg : repulsion at an obstacle's heading, times its activity.
@@ -62,6 +68,8 @@ class BehaviourParams:
     repulsion_sigma_deg: float = 30.0
     route_gain: float = 0.9
     waypoint_radius_m: float = 1.2
+    route_stall_s: float = 10.0
+    route_stall_progress_m: float = 0.5
     exploration_gain: float = 0.8
     exploration_tau_s: float = 3.0
     exploration_sd_deg: float = 15.0
@@ -76,10 +84,11 @@ class BehaviourParams:
         for name in (
             "input_sigma_deg", "appreciation_trace_tau_s", "repulsion_sigma_deg",
             "waypoint_radius_m", "exploration_tau_s", "obstacle_sigma_deg", "obstacle_range_m",
+            "route_stall_progress_m",
         ):  # fmt: skip
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name} must be > 0")
-        for name in ("appreciation_gain", "appreciation_max", "route_gain", "exploration_gain", "obstacle_gain", "joystick_gain", "exploration_sd_deg", "obstacle_stop_m", "other_object_gain"):  # fmt: skip
+        for name in ("appreciation_gain", "appreciation_max", "route_gain", "route_stall_s", "exploration_gain", "obstacle_gain", "joystick_gain", "exploration_sd_deg", "obstacle_stop_m", "other_object_gain"):  # fmt: skip
             if getattr(self, name) < 0:
                 raise ValueError(f"{name} must be >= 0")
         if self.obstacle_stop_m >= self.obstacle_range_m:
@@ -158,7 +167,12 @@ class Appreciation:
 
 
 class RouteFollower:
-    """Route following: the compass heading from the odometry position to the next waypoint."""
+    """Route following: the compass heading from the odometry position to the next waypoint.
+
+    With ``route_stall_s > 0`` it also notices a waypoint it cannot reach straight (see
+    :class:`BehaviourParams`): ``detours`` counts the times it headed back to the waypoint
+    before, ``skips`` the waypoints it gave up.
+    """
 
     def __init__(self, waypoints: np.ndarray, params: BehaviourParams, n_neurons: int) -> None:
         w = np.asarray(waypoints, dtype=float).reshape(-1, 2)
@@ -167,41 +181,88 @@ class RouteFollower:
         self.n = n_neurons
         self.index = 0
         self._started = False
+        self.detour: int | None = None  # index of the waypoint headed back to, if any
+        self.detours = 0
+        self.skips = 0
+        self._retried = -1  # the waypoint a completed detour came back to try again
+        self._best_m = math.inf
+        self._stalled_s = 0.0
+        self._aim: tuple[int, int | None] = (-1, None)
 
     def target_heading(self, x_m: float, y_m: float) -> float | None:
         """World heading to the current waypoint (advancing, cyclically, when it is reached).
 
         The first call starts at the nearest waypoint; a waypoint is also passed when the
         robot stands on the leg after it, within ``waypoint_radius_m`` of that segment (other
-        behaviours took it along the way, so going back would undo the tour).
+        behaviours took it along the way, so going back would undo the tour). During a
+        detour the heading is to the waypoint headed back to, until it is reached.
         """
         if len(self.waypoints) == 0:
             return None
         w = self.waypoints
+        r = self.params.waypoint_radius_m
         if not self._started:
             self._started = True
             self.index = int(np.argmin(np.hypot(w[:, 0] - x_m, w[:, 1] - y_m)))
+        if self.detour is not None:
+            dx, dy = w[self.detour]
+            if math.hypot(dx - x_m, dy - y_m) > r:
+                return math.atan2(dy - y_m, dx - x_m)
+            self.detour = None  # back at the leg's start: try the waypoint again
+            self._retried = self.index
         if len(w) > 1:
             a, b = w[self.index], w[(self.index + 1) % len(w)]
             ab = b - a
             t = float(np.dot([x_m - a[0], y_m - a[1]], ab) / max(float(np.dot(ab, ab)), 1e-12))
             if 0.0 < t <= 1.0:
                 off = math.hypot(a[0] + t * ab[0] - x_m, a[1] + t * ab[1] - y_m)
-                if off <= self.params.waypoint_radius_m:
+                if off <= r:
                     self.index = (self.index + 1) % len(w)
         for _ in range(len(self.waypoints)):
             wx, wy = self.waypoints[self.index]
-            if math.hypot(wx - x_m, wy - y_m) > self.params.waypoint_radius_m:
+            if math.hypot(wx - x_m, wy - y_m) > r:
                 return math.atan2(wy - y_m, wx - x_m)
             self.index = (self.index + 1) % len(self.waypoints)
         wx, wy = self.waypoints[self.index]
         return math.atan2(wy - y_m, wx - x_m)
 
-    def input(self, x_m: float, y_m: float) -> np.ndarray:
-        """The route input at the odometry position."""
+    def reset_progress(self) -> None:
+        """Forget the progress clock (the route phase is off: time away from the route does
+        not count as a stall)."""
+        self._best_m = math.inf
+        self._stalled_s = 0.0
+
+    def _watch_progress(self, x_m: float, y_m: float, dt_s: float) -> None:
+        """Advance the stall clock by ``dt_s`` of route following; detour or skip on a stall."""
+        p = self.params
+        aim = (self.index, self.detour)
+        k = self.index if self.detour is None else self.detour
+        d = math.hypot(self.waypoints[k][0] - x_m, self.waypoints[k][1] - y_m)
+        if aim != self._aim or d < self._best_m - p.route_stall_progress_m:
+            self._aim, self._best_m, self._stalled_s = aim, d, 0.0
+            return
+        self._stalled_s += dt_s
+        if self._stalled_s < p.route_stall_s:
+            return
+        n = len(self.waypoints)
+        if self.detour is None and self._retried != self.index:
+            self.detour = (self.index - 1) % n
+            self.detours += 1
+        else:
+            self.detour = None
+            self.index = (self.index + 1) % n
+            self.skips += 1
+        self._aim, self._best_m, self._stalled_s = (self.index, self.detour), math.inf, 0.0
+
+    def input(self, x_m: float, y_m: float, dt_s: float = 0.0) -> np.ndarray:
+        """The route input at the odometry position (``dt_s``: the route-following time this
+        tick adds to the stall clock; 0 leaves it)."""
         h = self.target_heading(x_m, y_m)
         if h is None:
             return np.zeros(self.n)
+        if dt_s > 0 and self.params.route_stall_s > 0 and len(self.waypoints) > 1:
+            self._watch_progress(x_m, y_m, dt_s)
+            h = self.target_heading(x_m, y_m)
         return bump(h, self.params.route_gain, self.params.input_sigma_deg, self.n)
 
 

@@ -258,8 +258,11 @@ _ROOMS = [
 _DOORWAYS = [("west-hall", 14.0, 10.0, 2.0), ("hall-east", 27.0, 14.0, 2.0)]
 # The tour: every room, through each doorway by a waypoint on either side of it (a robot
 # that other behaviours took off the route comes back to the doorway, not into its wall).
+# Every leg keeps world.route.ROUTE_CLEARANCE_M from the walls (issue 13: the leg
+# (20.5, 7) -> (25, 12) passed 0.15 m from the partition's east end and the robot stuck
+# against its south face; the waypoint is now (25, 8.5)).
 _ROUTE = [
-    [3, 4], [11, 4], [11, 9], [12.6, 10], [15.4, 10], [20.5, 7], [25, 12], [25.6, 14],
+    [3, 4], [11, 4], [11, 9], [12.6, 10], [15.4, 10], [20.5, 7], [25, 8.5], [25.6, 14],
     [28.4, 14], [37, 15], [37, 5], [30, 5], [29.5, 12], [28.4, 14], [25.6, 14], [20.5, 13],
     [15.4, 10], [12.6, 10], [11, 11], [11, 16], [3, 16],
 ]  # fmt: skip
