@@ -25,9 +25,11 @@ def test_stall_detour_retry_and_skip_known_ticks() -> None:
         rf.input(4.0, 3.0, dt_s=0.25)
         assert rf.detour is None
     rf.input(4.0, 3.0, dt_s=0.25)
-    assert rf.detour == 0 and rf.detours == 1
-    assert rf.target_heading(4.0, 3.0) == pytest.approx(math.atan2(-3.0, -4.0))  # back to 0
-    rf.input(0.5, 0.5, dt_s=0.25)  # back at waypoint 0: try waypoint 1 again
+    # backed off along the leg 0 -> 1: 2.5 m before the robot's place on it (4, 0), at most
+    # to the leg's start
+    assert rf.detour == pytest.approx((1.5, 0.0)) and rf.detours == 1
+    assert rf.target_heading(4.0, 3.0) == pytest.approx(math.atan2(-3.0, -2.5))
+    rf.input(0.5, 0.5, dt_s=0.25)  # backed off: try waypoint 1 again
     assert rf.detour is None and rf.index == 1
     assert rf.target_heading(0.5, 0.5) == pytest.approx(math.atan2(-0.5, 9.5))
     for _ in range(5):  # nearer (a new start), then stalled again there: it is given up
@@ -109,8 +111,8 @@ def test_a_waypoint_behind_a_wall_end_is_detoured_then_given_up() -> None:
     assert np.hypot(*(stuck[-1] - stuck[150])) < 0.3  # pinned from 15 s on
     out, ctrl = _follow(m, 10.0, 75.0)
     assert ctrl.route.detours >= 1 and ctrl.route.skips >= 1
-    back = np.argmax(_near(out, route[0]))
-    assert back > 0 and out[back:, 1].min() < 4.0  # went back to the leg's start ...
+    back = 150 + int(np.argmax(out[150:, 1] < 4.2))
+    assert back > 150  # backed off along the leg (pinned at y 5.6 without the rule) ...
     # ... and, giving (11, 8) up, on toward the next waypoint, out of the local minimum
     assert out[back:, 0].max() > 10.0 and np.hypot(*(out[-1] - stuck[-1])) > 1.5
 

@@ -45,12 +45,15 @@ class BehaviourParams:
     repulsion_sigma_deg : width of the negative bump put at a disliked artwork's direction.
     route_gain : amplitude at the compass heading of the next waypoint.
     waypoint_radius_m : a waypoint counts as reached within this distance.
-    route_stall_s, route_stall_progress_m : a waypoint the route phase has not brought the
-        robot ``route_stall_progress_m`` nearer to for ``route_stall_s`` seconds of route
-        following is not reachable straight (a wall between, a local minimum against the
-        obstacles' repulsion): the follower heads back to the waypoint before it, then tries
-        again from there; stalled on the way back, or stalled again on that waypoint after
-        coming back, it gives the waypoint up and goes on to the next (issue 13). ``route_stall_s=0`` turns this off (before issue 13).
+    route_stall_s, route_stall_progress_m, route_detour_m : a waypoint the route phase has
+        not brought the robot ``route_stall_progress_m`` nearer to for ``route_stall_s``
+        seconds of route following (stops in front of an artwork do not count) is not
+        reachable straight (a wall between, a local minimum against the obstacles'
+        repulsion): the follower backs off along the leg to the waypoint, to the point
+        ``route_detour_m`` before the robot's place on it (at most to the leg's start), then
+        tries again from there; stalled on the way back, or stalled again on that waypoint
+        after coming back, it gives the waypoint up and goes on to the next (issue 13).
+        ``route_stall_s=0`` turns this off (before issue 13).
     exploration_gain, exploration_tau_s, exploration_sd_deg : strength of the wandering heading,
         and the time constant and spread (deg/s) of its random turning speed.
     obstacle_gain, obstacle_sigma_deg : repulsion at an obstacle's heading, times its activity.
@@ -70,6 +73,7 @@ class BehaviourParams:
     waypoint_radius_m: float = 1.2
     route_stall_s: float = 10.0
     route_stall_progress_m: float = 0.5
+    route_detour_m: float = 2.5
     exploration_gain: float = 0.8
     exploration_tau_s: float = 3.0
     exploration_sd_deg: float = 15.0
@@ -84,7 +88,7 @@ class BehaviourParams:
         for name in (
             "input_sigma_deg", "appreciation_trace_tau_s", "repulsion_sigma_deg",
             "waypoint_radius_m", "exploration_tau_s", "obstacle_sigma_deg", "obstacle_range_m",
-            "route_stall_progress_m",
+            "route_stall_progress_m", "route_detour_m",
         ):  # fmt: skip
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name} must be > 0")
@@ -170,8 +174,8 @@ class RouteFollower:
     """Route following: the compass heading from the odometry position to the next waypoint.
 
     With ``route_stall_s > 0`` it also notices a waypoint it cannot reach straight (see
-    :class:`BehaviourParams`): ``detours`` counts the times it headed back to the waypoint
-    before, ``skips`` the waypoints it gave up.
+    :class:`BehaviourParams`): ``detours`` counts the times it backed off along the leg,
+    ``skips`` the waypoints it gave up.
     """
 
     def __init__(self, waypoints: np.ndarray, params: BehaviourParams, n_neurons: int) -> None:
@@ -181,13 +185,13 @@ class RouteFollower:
         self.n = n_neurons
         self.index = 0
         self._started = False
-        self.detour: int | None = None  # index of the waypoint headed back to, if any
+        self.detour: tuple[float, float] | None = None  # the point backed off to, if any
         self.detours = 0
         self.skips = 0
         self._retried = -1  # the waypoint a completed detour came back to try again
         self._best_m = math.inf
         self._stalled_s = 0.0
-        self._aim: tuple[int, int | None] = (-1, None)
+        self._aim: tuple[int, tuple[float, float] | None] = (-1, None)
 
     def target_heading(self, x_m: float, y_m: float) -> float | None:
         """World heading to the current waypoint (advancing, cyclically, when it is reached).
@@ -205,7 +209,7 @@ class RouteFollower:
             self._started = True
             self.index = int(np.argmin(np.hypot(w[:, 0] - x_m, w[:, 1] - y_m)))
         if self.detour is not None:
-            dx, dy = w[self.detour]
+            dx, dy = self.detour
             if math.hypot(dx - x_m, dy - y_m) > r:
                 return math.atan2(dy - y_m, dx - x_m)
             self.detour = None  # back at the leg's start: try the waypoint again
@@ -236,8 +240,8 @@ class RouteFollower:
         """Advance the stall clock by ``dt_s`` of route following; detour or skip on a stall."""
         p = self.params
         aim = (self.index, self.detour)
-        k = self.index if self.detour is None else self.detour
-        d = math.hypot(self.waypoints[k][0] - x_m, self.waypoints[k][1] - y_m)
+        tx, ty = self.waypoints[self.index] if self.detour is None else self.detour
+        d = math.hypot(tx - x_m, ty - y_m)
         if aim != self._aim or d < self._best_m - p.route_stall_progress_m:
             self._aim, self._best_m, self._stalled_s = aim, d, 0.0
             return
@@ -246,7 +250,12 @@ class RouteFollower:
             return
         n = len(self.waypoints)
         if self.detour is None and self._retried != self.index:
-            self.detour = (self.index - 1) % n
+            a, b = self.waypoints[(self.index - 1) % n], self.waypoints[self.index]
+            ab = b - a
+            length = math.hypot(*ab)
+            along = float(np.dot([x_m - a[0], y_m - a[1]], ab)) / max(length, 1e-12)
+            back = min(max(along - p.route_detour_m, 0.0), length) / max(length, 1e-12)
+            self.detour = (float(a[0] + back * ab[0]), float(a[1] + back * ab[1]))
             self.detours += 1
         else:
             self.detour = None

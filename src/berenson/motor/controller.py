@@ -173,7 +173,9 @@ class MotorController:
         else:
             inputs += w_app * self.appreciation.input()
             if p.use_route and w_route > 0:
-                inputs += w_route * self.route.input(x_m, y_m, dt_s=dt)
+                # a stop in front of an artwork is no stall
+                stalls = dt if self._stop_left_s <= 0 else 0.0
+                inputs += w_route * self.route.input(x_m, y_m, dt_s=stalls)
             else:
                 self.route.reset_progress()
             if p.use_exploration and (w_route == 0 or p.explore_in_route_phase or not p.use_route):
