@@ -24,6 +24,7 @@ def test_world_command_draws_map_and_views(tmp_path: Path) -> None:
         if f["file"].endswith(".png"):
             assert cv2.imread(str(out / f["file"])) is not None
     assert any(v["visible"] for v in views)
+    assert index["route_problems"] == []  # every leg of the default route is clear
     img = cv2.imread(str(out / views[0]["file"]), cv2.IMREAD_GRAYSCALE)
     assert img.shape == (240, 320)
 
@@ -86,3 +87,23 @@ def test_world_benchmark_quick() -> None:
     figures = bench_world(True)
     assert figures["camera_frames_per_s"] > 0 and figures["world_steps_per_s"] > 0
     assert all(isinstance(v, int | float | str) for v in figures.values())
+
+
+def test_world_command_names_a_route_leg_through_a_wall(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    m = tmp_path / "m.yaml"
+    m.write_text(
+        "size_m: [10, 10]\n"
+        "walls: [[0, 0, 10, 0], [10, 0, 10, 10], [10, 10, 0, 10], [0, 10, 0, 0], [0, 5, 6, 5]]\n"
+        "artworks:\n  - {id: a, image: 'skimage:camera', wall: 0, at_m: 5}\n"
+        "route: [[2, 2], [8, 2], [8, 8], [2, 8]]\n"
+        "start: {x_m: 2, y_m: 2, theta_deg: 0}\n"
+    )
+    out = tmp_path / "w"
+    assert (
+        main(["world", "--museum", str(m), "--out", str(out), "--walk-s", "0", "--views", "0"]) == 0
+    )
+    problems = json.loads((out / "index.json").read_text())["route_problems"]
+    assert len(problems) == 1 and problems[0].startswith("leg 3 (2, 8) -> (2, 2) passes 0.")
+    assert "berenson: warning: route: leg 3 (2, 8) -> (2, 2)" in capsys.readouterr().err

@@ -164,7 +164,13 @@ def run(args: argparse.Namespace) -> int:
         files.append({"file": "views.png", "kind": "contact sheet", "views": [n for n, _ in poses]})
     write_json(out / "museum.json", museum_file_dict(museum))  # demo --museum reads it
     files.append({"file": "museum.json", "kind": "museum file (berenson demo --museum)"})
-    write_json(out / "index.json", {"museum": museum.name, "seed": args.seed, "files": files})
+    from berenson.world.route import route_problems
+
+    problems = route_problems(museum)  # legs the compass follower cannot take straight
+    for problem in problems:
+        console.print(f"berenson: warning: route: {problem}")
+    write_json(out / "index.json", {"museum": museum.name, "seed": args.seed, "files": files,
+                                    "route_problems": problems})  # fmt: skip
     console.print(f"wrote {len(files) + 1} files to {out} (index.json)")
     return 0
 
