@@ -11,9 +11,9 @@ from berenson.world.museum import default_museum
 from berenson.world.sim import SimRobot
 
 
-def _walk(museum, seconds: float, seed: int) -> np.ndarray:
+def _walk(museum, seconds: float, seed: int, **sim) -> np.ndarray:
     params = MotorParams()
-    robot = SimRobot(museum, None, rng=seed)
+    robot = SimRobot(museum, None, rng=seed, **sim)
     ctrl = MotorController(params, route=museum.route, rng=seed)
     xy = []
     for _ in range(round(seconds / params.dt_s)):
@@ -43,3 +43,35 @@ def test_route_follower_passes_a_waypoint_it_was_taken_past() -> None:
     assert rf.index == 1
     rf.target_heading(4.0, 5.0)  # off the leg: keeps heading for waypoint 1
     assert rf.index == 1
+
+
+def _two_rooms():
+    """Two 8 m x 8 m rooms joined by a 2 m doorway, a clear route through it and back."""
+    from berenson.body.robot import Pose
+    from berenson.world.museum import Doorway, Museum, Room
+
+    walls = np.array(
+        [[0, 0, 16, 0], [16, 0, 16, 8], [16, 8, 0, 8], [0, 8, 0, 0], [8, 0, 8, 3], [8, 5, 8, 8]],
+        float,
+    )
+    west = np.array([[0, 0], [8, 0], [8, 8], [0, 8]], float)
+    east = np.array([[8, 0], [16, 0], [16, 8], [8, 8]], float)
+    route = [[2, 2], [6.6, 4], [9.4, 4], [14, 2], [14, 6], [9.4, 4], [6.6, 4], [2, 6]]
+    return Museum(
+        name="two rooms", size_m=(16.0, 8.0), outline=np.array([[0, 0], [16, 0], [16, 8], [0, 8]], float),
+        walls=walls, rooms=(Room("west", west), Room("east", east)),
+        doorways=(Doorway("door", 8.0, 4.0, 2.0),), artworks=(), obstacles=(),
+        route=np.array(route, float), start=Pose(2.0, 4.0, 0.0),
+    )  # fmt: skip
+
+
+def test_a_two_room_museum_is_toured_there_and_back() -> None:
+    from berenson.world.route import route_problems
+
+    museum = _two_rooms()
+    assert route_problems(museum) == []
+    for seed in (0, 1):
+        xy = _walk(museum, 150.0, seed, visitors=[])  # nobody standing in the doorway
+        assert rooms_reached(museum, xy) == ["west", "east"]
+        east = np.flatnonzero(xy[:, 0] > 8.5)
+        assert len(east) and (xy[east[0] :, 0] < 7.5).any()  # and came back west
