@@ -30,6 +30,7 @@ from berenson.brain.where import (
     fields,
     fields_joint,
     position_in_row,
+    vote_table,
     what_label,
 )
 from berenson.errors import BerensonError
@@ -181,6 +182,8 @@ class _Perception:
     cy: np.ndarray
     ambiguous: np.ndarray  # (k,) bool
     fields: tuple | None = None  # (values, x Fields, y Fields or None, label), built once
+    gx: np.ndarray | None = None  # (k, M_x) vote bumps looked up (None: computed from cx)
+    gy: np.ndarray | None = None
 
 
 class Brain:
@@ -330,11 +333,23 @@ class Brain:
         else:
             ambiguous = np.zeros(len(ei), dtype=bool)
         j = np.maximum(neurons, 0)
-        lx = np.argmax(self.theta_lx.weights_[j], axis=1)
-        ly = np.argmax(self.theta_ly.weights_[j], axis=1)
+        lx = self.theta_lx.weights_[j].argmax(axis=1)
+        ly = self.theta_ly.weights_[j].argmax(axis=1)
         w = self.params.where
-        dx = self.code_x.to_index(views.points[:, 0]) if len(views) else np.zeros(0)
-        dy = self.code_y.to_index(views.points[:, 1]) if len(views) else np.zeros(0)
+        if not len(views):
+            nan = np.zeros(0)
+            return _Perception(views, neurons, vf, oev, ei, nan, nan.copy(), ambiguous)
+        fp = self.params.frontend
+        tx = vote_table(w.m_x, self.code_x.extent_px, fp.width_px, w.sigma, w.circular)
+        ty = vote_table(w.m_y, self.code_y.extent_px, fp.height_px, w.sigma, w.circular)
+        xi, yi = tx.pixels(views.points[:, 0]), ty.pixels(views.points[:, 1])
+        if xi is not None and yi is not None:  # focus points: integer pixels of the frame
+            cx, gx = tx.lookup(xi, lx)
+            cy, gy = ty.lookup(yi, ly)
+            cx, cy = np.where(ok, cx, np.nan), np.where(ok, cy, np.nan)
+            return _Perception(views, neurons, vf, oev, ei, cx, cy, ambiguous, None, gx, gy)
+        dx = self.code_x.to_index(views.points[:, 0])
+        dy = self.code_y.to_index(views.points[:, 1])
         cx = np.where(ok, centre_index(dx, lx, w.m_x, circular=w.circular), np.nan)
         cy = np.where(ok, centre_index(dy, ly, w.m_y, circular=w.circular), np.nan)
         return _Perception(views, neurons, vf, oev, ei, cx, cy, ambiguous)
@@ -385,11 +400,12 @@ class Brain:
             ok = per.ei >= 0
             act = np.where(ok, per.vf, 0.0)
             if w.field == "joint":
-                fx = fields_joint(per.cx, per.cy, act, values, w.m_x, w.m_y, w)
+                fx = fields_joint(per.cx, per.cy, act, values, w.m_x, w.m_y, w,
+                                  bumps_x=per.gx, bumps_y=per.gy)  # fmt: skip
                 fy = None
             else:
-                fx = fields(per.cx, act, values, w.m_x, w)
-                fy = fields(per.cy, act, values, w.m_y, w)
+                fx = fields(per.cx, act, values, w.m_x, w, bumps=per.gx)
+                fy = fields(per.cy, act, values, w.m_y, w, bumps=per.gy)
             per.fields = (values, fx, fy, what_label(per.oev, ok))
         return per.fields
 

@@ -25,9 +25,9 @@ The readouts (MODEL.md section 4, corrected 2026-12-14):
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass
-from functools import cached_property
 from typing import Literal
 
 import numpy as np
@@ -228,33 +228,48 @@ class Fields:
     (``(My, Mx)``/``(E, My, Mx)``), from one set of votes; each is computed when first read
     (a single model's answer computes only what it needs) and kept."""
 
+    # plain properties over a dict, not functools.cached_property: on Python 3.11 its lock
+    # costs more than a frame's small fields
     def __init__(self, pi: Callable[[], np.ndarray], pvi: Callable[[], np.ndarray],
                  support: Callable[[], np.ndarray], a: float, n_votes: int) -> None:  # fmt: skip
         self._pi, self._pvi, self._support, self._a = pi, pvi, support, a
         self.voted = n_votes > 0
+        self._cache: dict[str, np.ndarray] = {}
 
-    @cached_property
+    @property
     def pi(self) -> np.ndarray:
         """Position integration weighted by what activity (no value)."""
-        return self._pi()
+        f = self._cache.get("pi")
+        if f is None:
+            f = self._cache["pi"] = self._pi()
+        return f
 
-    @cached_property
+    @property
     def pvi(self) -> np.ndarray:
         """+ valence modulation."""
-        return self._pvi()
+        f = self._cache.get("pvi")
+        if f is None:
+            f = self._cache["pvi"] = self._pvi()
+        return f
 
-    @cached_property
+    @property
     def npvi(self) -> np.ndarray:
         """+ normalisation."""
-        return normalise(self.pvi, self._support(), self._a)
+        f = self._cache.get("npvi")
+        if f is None:
+            f = self._cache["npvi"] = normalise(self.pvi, self._support(), self._a)
+        return f
 
-    @cached_property
+    @property
     def competition(self) -> np.ndarray:
         """+ competition."""
-        f = self.npvi
-        if not len(f):
-            return f
-        return compete(f.reshape(len(f), -1)).reshape(f.shape)
+        f = self._cache.get("competition")
+        if f is None:
+            f = self.npvi
+            if len(f):
+                f = compete(f.reshape(len(f), -1)).reshape(f.shape)
+            self._cache["competition"] = f
+        return f
 
     def field(self, model: str) -> np.ndarray:
         """The field a step of the ablation reads its position from (``pi`` has one row)."""
@@ -275,14 +290,23 @@ def fields(
     values: np.ndarray,
     m: int,
     params: WhereParams,
+    *,
+    bumps: np.ndarray | None = None,
 ) -> Fields:
     """The four fields of one axis from the votes: centres ``(k,)`` (NaN: no vote), the
-    views' what activity ``weights`` ``(k,)`` (``VF``, for ``PI``) and values ``(k, E)``."""
+    views' what activity ``weights`` ``(k,)`` (``VF``, for ``PI``) and values ``(k, E)``.
+
+    ``bumps`` ``(k, M)``, optional: each view's vote bump, already looked up (a
+    :class:`VoteTable`'s rows; rows of views without a vote are not read).
+    """
     c = np.asarray(centres, dtype=float)
     wt = np.asarray(weights, dtype=float).reshape(-1)
     v = np.asarray(values, dtype=float).reshape(len(c), -1)
     ok = ~np.isnan(c)
-    g = bump(c[ok], m, params.sigma, circular=params.circular)  # (k, M)
+    if bumps is None:
+        g = bump(c[ok], m, params.sigma, circular=params.circular)  # (k, M)
+    else:
+        g = bumps[ok]
     return Fields(lambda: wt[ok] @ g, lambda: v[ok].T @ g, lambda: g.sum(axis=0),
                   params.normalisation_a, int(ok.sum()))  # fmt: skip
 
@@ -295,6 +319,9 @@ def fields_joint(
     m_x: int,
     m_y: int,
     params: WhereParams,
+    *,
+    bumps_x: np.ndarray | None = None,
+    bumps_y: np.ndarray | None = None,
 ) -> Fields:
     """:func:`fields` over (y, x) at once (``WhereParams.field = "joint"``)."""
     cx = np.asarray(cx, dtype=float)
@@ -302,8 +329,11 @@ def fields_joint(
     wt = np.asarray(weights, dtype=float).reshape(-1)
     v = np.asarray(values, dtype=float).reshape(len(cx), -1)
     ok = ~(np.isnan(cx) | np.isnan(cy))
-    gx = bump(cx[ok], m_x, params.sigma, circular=params.circular)
-    gy = bump(cy[ok], m_y, params.sigma, circular=params.circular)
+    if bumps_x is None or bumps_y is None:
+        gx = bump(cx[ok], m_x, params.sigma, circular=params.circular)
+        gy = bump(cy[ok], m_y, params.sigma, circular=params.circular)
+    else:
+        gx, gy = bumps_x[ok], bumps_y[ok]
     return Fields(
         lambda: np.einsum("k,ky,kx->yx", wt[ok], gy, gx),
         lambda: np.einsum("ke,ky,kx->eyx", v[ok], gy, gx),
@@ -311,6 +341,55 @@ def fields_joint(
         params.normalisation_a,
         int(ok.sum()),
     )
+
+
+class VoteTable:
+    """The votes of one axis for every integer pixel position and learned index, computed
+    once: ``centre[x * M + l]`` is :func:`centre_index` of a view seen at pixel ``x`` and
+    learned at index ``l`` (NaN: off the field), ``bump[x * M + l]`` the :func:`bump` it
+    votes with.
+
+    A lookup gives the same bits as computing them (the same elementwise operations on the
+    same values), without a frame's dozen small numpy calls. Get one through
+    :func:`vote_table` (shared by every brain with the same axis).
+    """
+
+    def __init__(self, m: int, extent_px: float, n_px: int, sigma: float, circular: bool) -> None:
+        from berenson.neural.population_code import PopulationCode
+
+        code = PopulationCode(m, extent_px, sigma)
+        d = code.to_index(np.arange(n_px, dtype=float))
+        c = centre_index(d[:, None], np.arange(m)[None, :], m, circular=circular)  # (n_px, m)
+        self.n_px = n_px
+        self.m = m
+        self.centre = c.ravel()  # row x * m + l
+        b = np.full((n_px * m, m), np.nan)
+        ok = ~np.isnan(self.centre)
+        b[ok] = bump(self.centre[ok], m, sigma, circular=circular)
+        self.bump = b
+        self.centre.flags.writeable = False
+        self.bump.flags.writeable = False
+
+    def lookup(self, x_px: np.ndarray, learned: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(centre (k,), bump (k, M))`` for integer pixels ``x_px`` and learned indices."""
+        row = x_px * self.m
+        row += learned
+        return self.centre.take(row), self.bump.take(row, axis=0)
+
+    def pixels(self, pos_px: np.ndarray) -> np.ndarray | None:
+        """``pos_px`` as table rows, or None when a position is not an integer pixel of the
+        table (then the votes are computed, not looked up)."""
+        i = pos_px.astype(np.intp)
+        if len(i) and (i.min() < 0 or i.max() >= self.n_px or not np.array_equal(i, pos_px)):
+            return None
+        return i
+
+
+@functools.lru_cache(maxsize=8)
+def vote_table(m: int, extent_px: float, n_px: int, sigma: float, circular: bool) -> VoteTable:
+    """The :class:`VoteTable` of an axis of ``m`` neurons over ``n_px`` pixels (cached:
+    about ``8 m^2 n_px`` bytes, 9 MB for the default x axis, 4 MB for y)."""
+    return VoteTable(m, extent_px, n_px, sigma, circular)
 
 
 def what_label(oev: np.ndarray, recognised: np.ndarray) -> int:
