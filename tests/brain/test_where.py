@@ -322,3 +322,50 @@ def test_readout_invariants(k: int, seed: int, scale: float) -> None:
     for m in STEPS:
         np.testing.assert_allclose(g.field(m), f.field(m) * (1.0 if m == "pi" else scale),
                                    rtol=1e-9, atol=1e-12)  # fmt: skip
+
+
+@pytest.mark.parametrize("circular", [True, False])
+def test_vote_table_gives_the_computed_bits(circular: bool) -> None:
+    """Table lookup = the centre and bump computed from the pixel and learned index, bit for
+    bit (every pixel, every learned index), NaN rows off the field without Circ."""
+    from berenson.brain.where import VoteTable
+    from berenson.neural.population_code import PopulationCode
+
+    m, width = 12, 40
+    table = VoteTable(m, float(width), width, 1.5, circular)
+    code = PopulationCode(m, float(width), 1.5)
+    x = np.repeat(np.arange(width), m)
+    lx = np.tile(np.arange(m), width)
+    c = centre_index(code.to_index(x.astype(float)), lx, m, circular=circular)
+    got_c, got_b = table.lookup(x, lx)
+    np.testing.assert_array_equal(got_c, c)
+    ok = ~np.isnan(c)
+    assert ok.all() == circular
+    np.testing.assert_array_equal(got_b[ok], bump(c[ok], m, 1.5, circular=circular))
+    assert np.isnan(got_b[~ok]).all()
+
+
+def test_vote_table_pixels_refuses_what_is_not_an_integer_pixel() -> None:
+    from berenson.brain.where import vote_table
+
+    t = vote_table(M, 320.0, 320, 1.5, True)
+    assert t is vote_table(M, 320.0, 320, 1.5, True)  # shared
+    np.testing.assert_array_equal(t.pixels(np.array([0.0, 5.0, 319.0])), [0, 5, 319])
+    for bad in ([0.5], [-1.0], [320.0], [np.nan]):
+        assert t.pixels(np.array(bad)) is None
+    assert t.pixels(np.zeros(0)) is not None
+
+
+def test_fields_from_looked_up_bumps_equal_computed_ones() -> None:
+    from berenson.brain.where import vote_table
+
+    rng = np.random.default_rng(8)
+    t = vote_table(M, 320.0, 320, 1.5, True)
+    x, lx = rng.integers(0, 320, 9), rng.integers(0, M, 9)
+    c, g = t.lookup(x, lx)
+    c[[2, 5]] = np.nan  # views without a vote
+    w, v = rng.uniform(0.78, 1.0, 9), rng.uniform(0, 0.4, (9, 4))
+    p = WhereParams(m_x=M, sigma=1.5)
+    a, b = fields(c, w, v, M, p), fields(c, w, v, M, p, bumps=g)
+    for name in ("pi", "pvi", "npvi", "competition"):
+        np.testing.assert_array_equal(getattr(a, name), getattr(b, name))

@@ -379,10 +379,10 @@ class VoteTable:
     def pixels(self, pos_px: np.ndarray) -> np.ndarray | None:
         """``pos_px`` as table rows, or None when a position is not an integer pixel of the
         table (then the votes are computed, not looked up)."""
+        if len(pos_px) and not (pos_px.min() >= 0 and pos_px.max() < self.n_px):
+            return None  # off the table, or NaN
         i = pos_px.astype(np.intp)
-        if len(i) and (i.min() < 0 or i.max() >= self.n_px or not np.array_equal(i, pos_px)):
-            return None
-        return i
+        return i if np.array_equal(i, pos_px) else None
 
 
 @functools.lru_cache(maxsize=8)

@@ -22,6 +22,8 @@ from typing import Literal
 import cv2
 import numpy as np
 
+from berenson.vision import compiled
+
 
 @dataclass(frozen=True)
 class FrontEndParams:
@@ -206,20 +208,25 @@ class FrontEnd:
         p = self.params
         r = p.inhibition_radius_px
         dil = cv2.dilate(sal, _KERNEL_3X3)
-        mask = cv2.bitwise_and(cv2.compare(sal, dil, cv2.CMP_GE), cv2.compare(sal, 0.0, cv2.CMP_GT))
+        h, w = sal.shape
+        box = None
         if central_only:
-            h, w = sal.shape
             x0 = int(np.ceil((w - 1) / 2.0 - p.central_half_width_px))
             x1 = int(np.floor((w - 1) / 2.0 + p.central_half_width_px)) + 1
             y0 = int(np.ceil((h - 1) / 2.0 - p.central_half_height_px))
             y1 = int(np.floor((h - 1) / 2.0 + p.central_half_height_px)) + 1
+            box = (max(x0, 0), max(x1, 0), max(y0, 0), max(y1, 0))
+        mask = cv2.bitwise_and(cv2.compare(sal, dil, cv2.CMP_GE), cv2.compare(sal, 0.0, cv2.CMP_GT))
+        if box is not None:
             central = np.zeros_like(mask)
-            central[max(y0, 0) : max(y1, 0), max(x0, 0) : max(x1, 0)] = 255
+            central[box[2] : box[3], box[0] : box[1]] = 255
             mask &= central
         found = cv2.findNonZero(mask)  # x, y in raster order ((m, 1, 2) or (m, 2)), or None
         if found is None or n <= 0:
             return np.zeros((0, 2)), np.zeros(0)
         found = found.reshape(-1, 2)
+        if compiled.kernels() is not None:
+            return compiled.greedy_points(sal, found, n, r)
         xs_i, ys_i = found[:, 0], found[:, 1]
         vals = sal[ys_i, xs_i]
         # Greedy selection only depends on stronger candidates, so running it on the
