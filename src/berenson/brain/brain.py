@@ -324,11 +324,11 @@ class Brain:
         neurons, vf, second, net2 = self.saw.recognise_two(views.views)
         oev = self.values.output_sparse(neurons, vf)
         ok = neurons >= 0
-        ei = np.where(ok, np.argmax(oev, axis=1), -1) if len(oev) else np.zeros(0, np.int64)
+        ei = np.where(ok, oev.argmax(axis=1), -1) if len(oev) else np.zeros(0, np.int64)
         # vf is the winner's net wherever it is recognised (the only views that can be ambiguous)
         rival = (second >= 0) & (net2 > gamma) & (vf - net2 <= self.params.ambiguity_margin)
         if rival.any():
-            e2 = np.argmax(self.values.weights_[np.maximum(second, 0)], axis=1)
+            e2 = self.values.weights_[np.maximum(second, 0)].argmax(axis=1)
             ambiguous = ok & rival & (e2 != ei)
         else:
             ambiguous = np.zeros(len(ei), dtype=bool)
@@ -459,14 +459,16 @@ class Brain:
         comp_y = shown(fy if fy is not None else fx, w.m_y, 2)
         k = len(per.views)
         ok = per.ei >= 0
+        n_ok = int(np.count_nonzero(ok))
         feeling = np.zeros(len(self.labels))
-        if ok.any():
-            feeling = np.bincount(per.ei[ok], minlength=len(self.labels)) / ok.sum()
-        votes = (
-            np.stack([self.code_x.to_px(per.cx), self.code_y.to_px(per.cy)], axis=1)
-            if k
-            else np.zeros((0, 2))
-        )
+        if n_ok:
+            feeling = np.bincount(per.ei[ok], minlength=len(self.labels)) / n_ok
+        if k:  # code_x.to_px(cx) and code_y.to_px(cy) side by side, in three calls
+            votes = np.stack((per.cx, per.cy), axis=1)
+            votes += 0.5
+            votes *= (self.code_x.px_per_neuron, self.code_y.px_per_neuron)
+        else:
+            votes = np.zeros((0, 2))
         return Answer(
             label=label,
             label_index=e,
@@ -483,7 +485,7 @@ class Brain:
             feeling=feeling,
             labels=self.labels,
             ambiguous=per.ambiguous,
-            ambiguity=float(per.ambiguous.sum() / ok.sum()) if ok.any() else 0.0,
+            ambiguity=float(np.count_nonzero(per.ambiguous) / n_ok) if n_ok else 0.0,
         )
 
     def answer_views(self, views: Views, *, model: str | None = None) -> Answer:

@@ -382,7 +382,7 @@ class VoteTable:
         if len(pos_px) and not (pos_px.min() >= 0 and pos_px.max() < self.n_px):
             return None  # off the table, or NaN
         i = pos_px.astype(np.intp)
-        return i if np.array_equal(i, pos_px) else None
+        return None if (i != pos_px).any() else i
 
 
 @functools.lru_cache(maxsize=8)

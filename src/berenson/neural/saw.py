@@ -205,17 +205,18 @@ class SAW:
             _quantise(x), self._w8[: self.n_used_], cv2.CV_32S, normType=cv2.NORM_L1, K=kk
         )
         cand = idx.astype(np.int64)  # (k, kk)
-        diff = np.subtract(self.weights_[cand], x[:, None, :])
+        diff = self.weights_.take(cand, axis=0)  # (k, kk, N), a fresh array
+        np.subtract(diff, x[:, None, :], out=diff)
         # = 1 - mean |w - x| (ndarray.mean is this float64 sum over n, without its overhead)
         nets = 1.0 - np.add.reduce(np.abs(diff, out=diff), axis=2, dtype=np.float64) / x.shape[1]
         order = nets - 1e-12 * cand  # ties: lowest index
-        best = np.argmax(order, axis=1)
+        best = order.argmax(axis=1)
         rows = np.arange(k)
         win, net = cand[rows, best], nets[rows, best]
         if not runner_up or kk < 2:
             return win, net, np.full(k, -1, dtype=np.int64), np.zeros(k)
         order[rows, best] = -np.inf
-        second = np.argmax(order, axis=1)
+        second = order.argmax(axis=1)
         return win, net, cand[rows, second], nets[rows, second]
 
     def activity(self, patterns: np.ndarray, vigilance: float | None = None) -> np.ndarray:
