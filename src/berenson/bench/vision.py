@@ -110,7 +110,7 @@ def bench_vision(quick: bool) -> dict[str, float | int | str]:
     (:func:`opencv_floor_per_s`), ``opencv_share_of_frame`` their share of the frame's time.
     """
     from berenson.neural.saw import SAW, SAWParams
-    from berenson.vision import FrontEnd
+    from berenson.vision import FrontEnd, compiled
 
     frames = _frames()
     brain = _full_brain(frames)
@@ -152,6 +152,7 @@ def bench_vision(quick: bool) -> dict[str, float | int | str]:
         "opencv_floor_frames_per_s": floor_fps,
         "opencv_share_of_frame": fps / floor_fps if floor_fps > 0 else 0.0,
         "frames_per_s_per_core": fps,  # one OpenCV thread, one core
+        "numba_kernels": compiled.available(),  # berenson[fast]: the compiled focus points
         "frames_per_s_per_core_all_cores": fps_all / max(threads, 1),
         "saw_learn_per_s": saw_rate,
         "saw_neurons_after_learning": saw.n_used,
