@@ -369,3 +369,15 @@ def test_fields_from_looked_up_bumps_equal_computed_ones() -> None:
     a, b = fields(c, w, v, M, p), fields(c, w, v, M, p, bumps=g)
     for name in ("pi", "pvi", "npvi", "competition"):
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
+
+
+def test_vote_table_known_answer() -> None:
+    """A view seen at pixel 160 (index 29.5 of 60 over 320 px) learned at index 30 votes for
+    centre 29.5 + 29.5 - 30 = 29 with a bump of peak 1 there; at 0 it wraps around."""
+    from berenson.brain.where import vote_table
+
+    t = vote_table(M, 320.0, 320, 1.5, True)
+    c, g = t.lookup(np.array([160, 0]), np.array([30, 30]))
+    assert c[0] == 29.0 and c[1] == pytest.approx(np.mod(29.5 - 0.5 - 30, M))
+    assert g[0, 29] == 1.0 and g[0, 28] == g[0, 30] == pytest.approx(np.exp(-1 / 4.5))
+    assert g[1].argmax() == 59 and g[1, 0] == pytest.approx(np.exp(-1 / 4.5))
