@@ -107,7 +107,9 @@ def bench_vision(quick: bool) -> dict[str, float | int | str]:
     """frames/s of the per-frame loop (15 points, 500 neurons, one core) and SAW learning speed.
 
     ``opencv_floor_frames_per_s`` is the rate of the frame's prescribed OpenCV calls alone
-    (:func:`opencv_floor_per_s`), ``opencv_share_of_frame`` their share of the frame's time.
+    (:func:`opencv_floor_per_s`), ``opencv_share_of_frame`` their share of the frame's time;
+    ``opencv_share_of_frame_interleaved`` the median of the same ratio over five pairs of
+    short windows taken one right after the other (steadier on a shared machine).
     """
     from berenson.neural.saw import SAW, SAWParams
     from berenson.vision import FrontEnd, compiled
@@ -133,6 +135,12 @@ def bench_vision(quick: bool) -> dict[str, float | int | str]:
         fps = rate(frame_loop, min_time_s=min_t)
         fe_fps = rate(front_only, min_time_s=min_t)
         floor_fps = opencv_floor_per_s(brain, frames, min_time_s=min_t)
+        # The same ratio from short alternating windows (frame, floor, frame, floor, ...):
+        # on a shared machine the load moves between two long windows, less within a pair.
+        pairs = [
+            (rate(frame_loop, min_time_s=min_t / 5), opencv_floor_per_s(brain, frames, min_time_s=min_t / 5))
+            for _ in range(5)
+        ]  # fmt: skip
     finally:
         cv2.setNumThreads(threads)
 
@@ -151,6 +159,7 @@ def bench_vision(quick: bool) -> dict[str, float | int | str]:
         "what_where_share_of_frame": 1.0 - fps / fe_fps if fe_fps > 0 else 0.0,
         "opencv_floor_frames_per_s": floor_fps,
         "opencv_share_of_frame": fps / floor_fps if floor_fps > 0 else 0.0,
+        "opencv_share_of_frame_interleaved": float(np.median([a / b for a, b in pairs])),
         "frames_per_s_per_core": fps,  # one OpenCV thread, one core
         "numba_kernels": compiled.available(),  # berenson[fast]: the compiled focus points
         "frames_per_s_per_core_all_cores": fps_all / max(threads, 1),
