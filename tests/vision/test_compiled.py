@@ -81,3 +81,25 @@ def test_kernels_off_by_environment(monkeypatch):
     finally:
         monkeypatch.delenv("BERENSON_NUMBA")
         compiled.kernels.cache_clear()
+
+
+@needs_numba
+def test_kernels_off_when_numba_is_unusable(monkeypatch):
+    """numba importable but the kernels not (no cache folder, ...): the numpy path runs."""
+    import sys
+
+    compiled.kernels.cache_clear()
+    try:
+        import berenson.vision
+
+        monkeypatch.setitem(sys.modules, "berenson.vision._kernels", None)  # import fails
+        monkeypatch.delattr(berenson.vision, "_kernels", raising=False)
+        assert compiled.kernels() is None
+        fe = FrontEnd()
+        pts, _ = fe.focus_points(np.maximum(np.random.default_rng(0).normal(size=(60, 80)), 0)
+                                 .astype(np.float32), 5)  # fmt: skip
+        assert len(pts) == 5
+    finally:
+        monkeypatch.undo()
+        compiled.kernels.cache_clear()
+    assert compiled.kernels() is not None

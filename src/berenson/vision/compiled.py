@@ -38,8 +38,11 @@ def kernels() -> ModuleType | None:
         import numba  # noqa: F401
     except ImportError:
         return None
-    from berenson.vision import _kernels
-
+    try:
+        from berenson.vision import _kernels
+    except Exception as exc:  # numba present but unusable here (no cache folder, ...)
+        log.info("front end: numba kernels off (%s); the numpy path runs", exc)
+        return None
     log.debug("front end: numba kernels on")
     return _kernels
 
