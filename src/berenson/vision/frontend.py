@@ -208,18 +208,15 @@ class FrontEnd:
         p = self.params
         r = p.inhibition_radius_px
         dil = cv2.dilate(sal, _KERNEL_3X3)
-        h, w = sal.shape
-        box = None
+        mask = cv2.bitwise_and(cv2.compare(sal, dil, cv2.CMP_GE), cv2.compare(sal, 0.0, cv2.CMP_GT))
         if central_only:
+            h, w = sal.shape
             x0 = int(np.ceil((w - 1) / 2.0 - p.central_half_width_px))
             x1 = int(np.floor((w - 1) / 2.0 + p.central_half_width_px)) + 1
             y0 = int(np.ceil((h - 1) / 2.0 - p.central_half_height_px))
             y1 = int(np.floor((h - 1) / 2.0 + p.central_half_height_px)) + 1
-            box = (max(x0, 0), max(x1, 0), max(y0, 0), max(y1, 0))
-        mask = cv2.bitwise_and(cv2.compare(sal, dil, cv2.CMP_GE), cv2.compare(sal, 0.0, cv2.CMP_GT))
-        if box is not None:
             central = np.zeros_like(mask)
-            central[box[2] : box[3], box[0] : box[1]] = 255
+            central[max(y0, 0) : max(y1, 0), max(x0, 0) : max(x1, 0)] = 255
             mask &= central
         found = cv2.findNonZero(mask)  # x, y in raster order ((m, 1, 2) or (m, 2)), or None
         if found is None or n <= 0:
