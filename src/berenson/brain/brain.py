@@ -30,6 +30,7 @@ from berenson.brain.where import (
     fields,
     fields_joint,
     position_in_row,
+    vote_table,
     what_label,
 )
 from berenson.errors import BerensonError
@@ -181,6 +182,8 @@ class _Perception:
     cy: np.ndarray
     ambiguous: np.ndarray  # (k,) bool
     fields: tuple | None = None  # (values, x Fields, y Fields or None, label), built once
+    gx: np.ndarray | None = None  # (k, M_x) vote bumps looked up (None: computed from cx)
+    gy: np.ndarray | None = None
 
 
 class Brain:
@@ -321,20 +324,32 @@ class Brain:
         neurons, vf, second, net2 = self.saw.recognise_two(views.views)
         oev = self.values.output_sparse(neurons, vf)
         ok = neurons >= 0
-        ei = np.where(ok, np.argmax(oev, axis=1), -1) if len(oev) else np.zeros(0, np.int64)
+        ei = np.where(ok, oev.argmax(axis=1), -1) if len(oev) else np.zeros(0, np.int64)
         # vf is the winner's net wherever it is recognised (the only views that can be ambiguous)
         rival = (second >= 0) & (net2 > gamma) & (vf - net2 <= self.params.ambiguity_margin)
         if rival.any():
-            e2 = np.argmax(self.values.weights_[np.maximum(second, 0)], axis=1)
+            e2 = self.values.weights_[np.maximum(second, 0)].argmax(axis=1)
             ambiguous = ok & rival & (e2 != ei)
         else:
             ambiguous = np.zeros(len(ei), dtype=bool)
         j = np.maximum(neurons, 0)
-        lx = np.argmax(self.theta_lx.weights_[j], axis=1)
-        ly = np.argmax(self.theta_ly.weights_[j], axis=1)
+        lx = self.theta_lx.weights_[j].argmax(axis=1)
+        ly = self.theta_ly.weights_[j].argmax(axis=1)
         w = self.params.where
-        dx = self.code_x.to_index(views.points[:, 0]) if len(views) else np.zeros(0)
-        dy = self.code_y.to_index(views.points[:, 1]) if len(views) else np.zeros(0)
+        if not len(views):
+            nan = np.zeros(0)
+            return _Perception(views, neurons, vf, oev, ei, nan, nan.copy(), ambiguous)
+        fp = self.params.frontend
+        tx = vote_table(w.m_x, self.code_x.extent_px, fp.width_px, w.sigma, w.circular)
+        ty = vote_table(w.m_y, self.code_y.extent_px, fp.height_px, w.sigma, w.circular)
+        xi, yi = tx.pixels(views.points[:, 0]), ty.pixels(views.points[:, 1])
+        if xi is not None and yi is not None:  # focus points: integer pixels of the frame
+            cx, gx = tx.lookup(xi, lx)
+            cy, gy = ty.lookup(yi, ly)
+            cx, cy = np.where(ok, cx, np.nan), np.where(ok, cy, np.nan)
+            return _Perception(views, neurons, vf, oev, ei, cx, cy, ambiguous, None, gx, gy)
+        dx = self.code_x.to_index(views.points[:, 0])
+        dy = self.code_y.to_index(views.points[:, 1])
         cx = np.where(ok, centre_index(dx, lx, w.m_x, circular=w.circular), np.nan)
         cy = np.where(ok, centre_index(dy, ly, w.m_y, circular=w.circular), np.nan)
         return _Perception(views, neurons, vf, oev, ei, cx, cy, ambiguous)
@@ -385,11 +400,12 @@ class Brain:
             ok = per.ei >= 0
             act = np.where(ok, per.vf, 0.0)
             if w.field == "joint":
-                fx = fields_joint(per.cx, per.cy, act, values, w.m_x, w.m_y, w)
+                fx = fields_joint(per.cx, per.cy, act, values, w.m_x, w.m_y, w,
+                                  bumps_x=per.gx, bumps_y=per.gy)  # fmt: skip
                 fy = None
             else:
-                fx = fields(per.cx, act, values, w.m_x, w)
-                fy = fields(per.cy, act, values, w.m_y, w)
+                fx = fields(per.cx, act, values, w.m_x, w, bumps=per.gx)
+                fy = fields(per.cy, act, values, w.m_y, w, bumps=per.gy)
             per.fields = (values, fx, fy, what_label(per.oev, ok))
         return per.fields
 
@@ -443,14 +459,16 @@ class Brain:
         comp_y = shown(fy if fy is not None else fx, w.m_y, 2)
         k = len(per.views)
         ok = per.ei >= 0
+        n_ok = int(np.count_nonzero(ok))
         feeling = np.zeros(len(self.labels))
-        if ok.any():
-            feeling = np.bincount(per.ei[ok], minlength=len(self.labels)) / ok.sum()
-        votes = (
-            np.stack([self.code_x.to_px(per.cx), self.code_y.to_px(per.cy)], axis=1)
-            if k
-            else np.zeros((0, 2))
-        )
+        if n_ok:
+            feeling = np.bincount(per.ei[ok], minlength=len(self.labels)) / n_ok
+        if k:  # code_x.to_px(cx) and code_y.to_px(cy) side by side, in three calls
+            votes = np.stack((per.cx, per.cy), axis=1)
+            votes += 0.5
+            votes *= (self.code_x.px_per_neuron, self.code_y.px_per_neuron)
+        else:
+            votes = np.zeros((0, 2))
         return Answer(
             label=label,
             label_index=e,
@@ -467,7 +485,7 @@ class Brain:
             feeling=feeling,
             labels=self.labels,
             ambiguous=per.ambiguous,
-            ambiguity=float(per.ambiguous.sum() / ok.sum()) if ok.any() else 0.0,
+            ambiguity=float(np.count_nonzero(per.ambiguous) / n_ok) if n_ok else 0.0,
         )
 
     def answer_views(self, views: Views, *, model: str | None = None) -> Answer:

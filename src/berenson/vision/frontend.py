@@ -22,6 +22,8 @@ from typing import Literal
 import cv2
 import numpy as np
 
+from berenson.vision import compiled
+
 
 @dataclass(frozen=True)
 class FrontEndParams:
@@ -220,6 +222,8 @@ class FrontEnd:
         if found is None or n <= 0:
             return np.zeros((0, 2)), np.zeros(0)
         found = found.reshape(-1, 2)
+        if compiled.kernels() is not None:
+            return compiled.greedy_points(sal, found, n, r)
         xs_i, ys_i = found[:, 0], found[:, 1]
         vals = sal[ys_i, xs_i]
         # Greedy selection only depends on stronger candidates, so running it on the
