@@ -4,7 +4,9 @@ Usage::
 
     python benchmarks/faces_leave_subjects_out.py [--faces DIR] [--folds 5] [--minutes 3]
         [--minutes-per-partner M] [--play rest|fold] [--neurons 500] [--region whole|central]
-        [--view-source gray|gradient] [--vote sum|wta] [--no-anchor] [--json PATH]
+        [--view-source gray|gradient] [--vote sum|wta] [--saliency off-centre|on-centre]
+        [--n-learn K] [--n-test K] [--inhibition-radius PX] [--dog-sigmas S1,S2]
+        [--view-radius PX] [--box HALF_W,HALF_H] [--max-folds K] [--no-anchor] [--json PATH]
 
 Default faces: the dev Yale subjects (``$BERENSON_DATA/dev/yale-faces``). Each fold plays the
 game with the other subjects (taking turns), then reads fresh showings (poses, lighting and
@@ -39,23 +41,48 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--neurons", type=int, default=500)
     p.add_argument("--view-source", choices=("gray", "gradient"), default="gray")
     p.add_argument("--vote", choices=("sum", "wta"), default="sum")
+    p.add_argument("--saliency", choices=("off-centre", "on-centre"), help="ISP front end's")
+    p.add_argument("--n-learn", type=int, help="focus points per frame in the game")
+    p.add_argument("--n-test", type=int, help="focus points per frame in use mode")
+    p.add_argument("--inhibition-radius", type=float, help="focus points' competition, px")
+    p.add_argument("--dog-sigmas", metavar="S1,S2", help="DoG centre and surround sigmas, px")
+    p.add_argument("--view-radius", type=float, help="local view radius, px")
+    p.add_argument("--box", metavar="HALF_W,HALF_H", help="--region central's box, px")
+    p.add_argument("--max-folds", type=int, help="run only the first K folds")
     p.add_argument("--shows", type=int, default=3)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--no-anchor", action="store_true")
     p.add_argument("--json", metavar="PATH")
     a = p.parse_args(argv)
     base = ISPParams()
+    fe = {"view_source": a.view_source}
+    if a.saliency:
+        fe["saliency_filter"] = a.saliency
+    if a.inhibition_radius:
+        fe["inhibition_radius_px"] = a.inhibition_radius
+    if a.view_radius:
+        fe["view_radius_px"] = a.view_radius
+    if a.dog_sigmas:
+        fe["dog_sigma1_px"], fe["dog_sigma2_px"] = (float(x) for x in a.dog_sigmas.split(","))
+    if a.box:
+        fe["central_half_width_px"], fe["central_half_height_px"] = (
+            float(x) for x in a.box.split(",")
+        )
+    isp = {"vote": a.vote, "region": a.region}
+    if a.n_learn:
+        isp["n_learn"] = a.n_learn
+    if a.n_test:
+        isp["n_test"] = a.n_test
     params = replace(
         base,
-        vote=a.vote,
-        region=a.region,
         saw=replace(base.saw, n_max=a.neurons),
-        frontend=replace(base.frontend, view_source=a.view_source),
+        frontend=replace(base.frontend, **fe),
+        **isp,
     )
     res = leave_subjects_out(
         load_faces(a.faces), folds=a.folds, game=GameParams(minutes=a.minutes),
         isp_params=params, shows=a.shows, play=a.play,
-        minutes_per_partner=a.minutes_per_partner, anchor=not a.no_anchor, rng=a.seed,
+        minutes_per_partner=a.minutes_per_partner, max_folds=a.max_folds, anchor=not a.no_anchor, rng=a.seed,
         progress=lambda line: print(line, file=sys.stderr),
     )  # fmt: skip
     res["options"] = vars(a)

@@ -59,10 +59,10 @@ def test_imitation_saliency_option_is_kept_in_the_fer_file(faces_dir, tmp_path) 
 
     out = tmp_path / "fer.npz"
     args = ["imitation", "--faces", str(faces_dir), "--persons", "builtin01", "--minutes", "0.05", "--quiet"]  # fmt: skip
-    assert main([*args, "-o", str(out), "--saliency", "on-centre"]) == 0
-    assert ISP.load(out).params.frontend.saliency_filter == "on-centre"
-    assert main([*args, "-o", str(tmp_path / "off.npz")]) == 0
-    assert ISP.load(tmp_path / "off.npz").params.frontend.saliency_filter == "off-centre"
+    assert main([*args, "-o", str(out), "--saliency", "off-centre"]) == 0
+    assert ISP.load(out).params.frontend.saliency_filter == "off-centre"
+    assert main([*args, "-o", str(tmp_path / "on.npz")]) == 0  # the ISP's default
+    assert ISP.load(tmp_path / "on.npz").params.frontend.saliency_filter == "on-centre"
 
 
 def test_bad_faces_folder_writes_nothing(tmp_path, capsys) -> None:

@@ -49,6 +49,18 @@ def test_leave_subjects_out_small() -> None:
         leave_subjects_out(builtin_faces(4, rng=0), folds=2, play="all")
 
 
+def test_leave_subjects_out_max_folds_runs_the_first_folds_of_the_complete_run() -> None:
+    kw = {"folds": 4, "game": GameParams(minutes=0.1), "shows": 1, "frames": (1,),
+          "anchor": False, "play": "fold", "rng": 3}  # fmt: skip
+    full = leave_subjects_out(builtin_faces(4, rng=0), **kw)
+    part = leave_subjects_out(builtin_faces(4, rng=0), max_folds=2, **kw)
+    assert part["folds_run"] == 2 and full["folds_run"] == 4
+    assert part["folds"] == full["folds"][:2]
+    assert part["pooled"]["isp_partner_1f"]["n"] == 2 * 4  # 2 folds x 1 person x 4 expressions
+    with pytest.raises(ValueError, match="max_folds"):
+        leave_subjects_out(builtin_faces(4, rng=0), max_folds=0, **kw)
+
+
 def test_anchor_learns_the_labels() -> None:
     pytest.importorskip("sklearn", reason="the HOG + SVM anchor needs the [anchor] extra")
     fs = builtin_faces(2, rng=0)

@@ -11,7 +11,7 @@ from berenson.brain import Brain
 from berenson.errors import BerensonError
 from berenson.social.expressions import VALUES, one_hot
 from berenson.social.isp import ISP, FaceReader, ISPParams, isp_update
-from berenson.vision.frontend import Views
+from berenson.vision.frontend import FrontEndParams, Views
 
 
 def _views(*patterns: np.ndarray) -> Views:
@@ -76,6 +76,30 @@ def test_params_validated() -> None:
         ISPParams(eps1=0)
     with pytest.raises(ValueError):
         ISPParams(vote="max")  # type: ignore[arg-type]
+
+
+def test_isp_front_end_is_on_centre_and_the_museum_default_unchanged() -> None:
+    from dataclasses import replace
+
+    assert ISPParams().frontend.saliency_filter == "on-centre"
+    assert ISPParams().frontend == replace(FrontEndParams(), saliency_filter="on-centre")
+    assert FrontEndParams().saliency_filter == "off-centre"  # the museum's, the seeds'
+    off = ISPParams(frontend=FrontEndParams())
+    assert ISPParams.from_dict(off.to_dict()) == off  # the other filter stays selectable
+    # a fer file written before the filter was recorded (on-centre front end then)
+    d = ISPParams().to_dict()
+    del d["frontend"]["saliency_filter"]
+    assert ISPParams.from_dict(d).frontend.saliency_filter == "on-centre"
+
+
+def test_isp_on_centre_front_end_gives_other_focus_points_than_off_centre() -> None:
+    from berenson.social.faces import builtin_faces
+
+    img = builtin_faces(1, rng=0).faces[0].image
+    on = ISP().views(img, learning=False).points
+    off = ISP(ISPParams(frontend=FrontEndParams())).views(img, learning=False).points
+    assert len(on) == len(off) == ISPParams().n_test
+    assert not np.array_equal(on, off)
 
 
 def test_fer_file_round_trip(tmp_path) -> None:

@@ -40,8 +40,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--neurons", type=int, default=500, help="SAW neurons (default the seeds' 500)")
     p.add_argument("--saliency", choices=("off-centre", "on-centre"), default=None,
-                   help="the ISP front end's saliency filter (default the front end's: "
-                        "off-centre, the seeds')")  # fmt: skip
+                   help="the ISP front end's saliency filter (default on-centre, chosen on "
+                        "the kiosk case; off-centre: the museum's, the seeds' for artworks)")  # fmt: skip
     p.add_argument("--seed", type=seed_int, default=0, help="random seed (default 0)")
     p.add_argument("-o", "--output", required=True, metavar="FER.npz", help="fer file to write")
     p.add_argument("--json", metavar="PATH", help="also write a summary as JSON")

@@ -141,6 +141,7 @@ def leave_subjects_out(
     anchor: bool = True,
     play: str = "rest",
     minutes_per_partner: float | None = None,
+    max_folds: int | None = None,
     rng: RngLike = 0,
     progress: Callable[[str], None] | None = None,
 ) -> dict[str, Any]:
@@ -149,7 +150,9 @@ def leave_subjects_out(
     Folds rotate over the complete persons in order: with ``play="rest"`` a fold's persons
     are the new people and the others play; with ``play="fold"`` the fold's persons play and
     the others are new. ``minutes_per_partner`` makes the game that long per partner (the
-    seeds' 2-3 minutes with one person); otherwise the partners share ``game``'s minutes. Returns per-fold and pooled scores for
+    seeds' 2-3 minutes with one person); otherwise the partners share ``game``'s minutes.
+    ``max_folds`` runs only the first folds (a shorter run; the folds' draws are those of the
+    complete run). Returns per-fold and pooled scores for
     each integration length in ``frames`` and, when ``anchor``, the HOG + SVM anchor trained
     on the game's frames with their labels (IS) and read on single frames.
     """
@@ -163,8 +166,12 @@ def leave_subjects_out(
     nmax = max(frames)
     if play not in ("rest", "fold"):
         raise ValueError(f"play must be rest or fold, got {play!r}")
+    if max_folds is not None and max_folds < 1:
+        raise ValueError(f"max_folds must be >= 1, got {max_folds}")
     base = game or GameParams()
     for k, (rest, chunk) in enumerate(split_persons(persons, folds)):
+        if max_folds is not None and k >= max_folds:
+            break
         train, test = (rest, chunk) if play == "rest" else (chunk, rest)
         g_game, g_part, g_tp, g_tn = g.spawn(4)
         isp = ISP(isp_params)
@@ -208,6 +215,7 @@ def leave_subjects_out(
         "frames": list(frames),
         "play": play,
         "minutes_per_partner": minutes_per_partner,
+        "folds_run": len(rows),
     }
 
 

@@ -42,6 +42,11 @@ KIND = "fer"
 FORMAT_VERSION = 1
 
 
+def face_frontend() -> FrontEndParams:
+    """The ISP's front end: the museum's, with the on-centre saliency filter."""
+    return FrontEndParams(saliency_filter="on-centre")
+
+
 @dataclass(frozen=True)
 class ISPParams:
     """The ISP group and its reading.
@@ -60,7 +65,12 @@ class ISPParams:
         Where focus points are taken: over the whole frame (the seeds' cited work, default)
         or only in the front end's central area (its learning-mode box, 160 x 120 px), an
         option for a partner who keeps the face in the middle of the camera.
-    frontend, saw : the front end (the museum's) and the SAW (the seeds' 500 neurons).
+    frontend : the museum's front end with an on-centre saliency filter (:func:`face_frontend`):
+        the seeds do not say which filter their face work used, and on the built-in kiosk
+        case on-centre teaches as meant 82 % against 63 % for the museum's off-centre
+        default (docs/social-referencing.md); ``saliency_filter="off-centre"`` stays
+        selectable.
+    saw : the SAW (the seeds' 500 neurons).
     """
 
     eps1: float = 0.3
@@ -68,7 +78,7 @@ class ISPParams:
     n_test: int = 15
     vote: Literal["sum", "wta"] = "sum"
     region: Literal["whole", "central"] = "whole"
-    frontend: FrontEndParams = field(default_factory=FrontEndParams)
+    frontend: FrontEndParams = field(default_factory=face_frontend)
     saw: SAWParams = field(default_factory=SAWParams)
 
     def __post_init__(self) -> None:
@@ -91,7 +101,7 @@ class ISPParams:
     def from_dict(cls, d: dict[str, Any]) -> ISPParams:
         """Inverse of :meth:`to_dict`."""
         d = dict(d)
-        fe = FrontEndParams(**d.pop("frontend", {}))
+        fe = dataclasses.replace(face_frontend(), **d.pop("frontend", {}))
         saw = SAWParams(**d.pop("saw", {}))
         return cls(frontend=fe, saw=saw, **d)
 
