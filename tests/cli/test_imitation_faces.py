@@ -65,6 +65,37 @@ def test_imitation_saliency_option_is_kept_in_the_fer_file(faces_dir, tmp_path) 
     assert ISP.load(tmp_path / "on.npz").params.frontend.saliency_filter == "on-centre"
 
 
+def test_imitation_central_box_is_kept_in_the_fer_file(faces_dir, tmp_path) -> None:
+    from berenson.social.isp import ISP
+
+    out = tmp_path / "fer.npz"
+    args = ["imitation", "--faces", str(faces_dir), "--persons", "builtin01", "--minutes", "0.05", "--quiet"]  # fmt: skip
+    assert main([*args, "-o", str(out), "--region", "central", "--box", "50,60"]) == 0
+    p = ISP.load(out).params
+    assert p.region == "central"
+    assert (p.frontend.central_half_width_px, p.frontend.central_half_height_px) == (50.0, 60.0)
+    assert p.frontend.saliency_filter == "on-centre"
+    assert main([*args, "-o", str(tmp_path / "w.npz")]) == 0
+    w = ISP.load(tmp_path / "w.npz").params
+    assert w.region == "whole" and w.frontend.central_half_width_px == 80.0
+
+
+@pytest.mark.parametrize(
+    ("extra", "message"),
+    [
+        (["--box", "50,60"], "--box needs --region central"),
+        (["--region", "central", "--box", "50"], "--box wants HALF_W,HALF_H"),
+        (["--region", "central", "--box", "a,b"], "--box wants HALF_W,HALF_H"),
+        (["--region", "central", "--box=-5,60"], "central_half_width_px must be > 0"),
+    ],
+)
+def test_imitation_bad_box_writes_nothing(tmp_path, capsys, extra, message) -> None:
+    out = tmp_path / "fer.npz"
+    assert main(["imitation", "--minutes", "0.05", "--quiet", "-o", str(out), *extra]) == 2
+    assert message in one_line_error(capsys)
+    assert not out.exists()
+
+
 def test_bad_faces_folder_writes_nothing(tmp_path, capsys) -> None:
     d = tmp_path / "faces"
     d.mkdir()

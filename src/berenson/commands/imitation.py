@@ -42,6 +42,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--saliency", choices=("off-centre", "on-centre"), default=None,
                    help="the ISP front end's saliency filter (default on-centre, chosen on "
                         "the kiosk case; off-centre: the museum's, the seeds' for artworks)")  # fmt: skip
+    p.add_argument("--region", choices=("whole", "central"), default="whole",
+                   help="where the ISP takes focus points: the whole frame (the seeds', default) "
+                        "or a central box (a face kept in the middle of the camera)")  # fmt: skip
+    p.add_argument("--box", metavar="HALF_W,HALF_H",
+                   help="--region central: the box's half width and height in px of the 320 x 240 "
+                        "frame (default the front end's 80,60; 50,60 holds eyes, nose and mouth "
+                        "of a face at arm's length)")  # fmt: skip
     p.add_argument("--seed", type=seed_int, default=0, help="random seed (default 0)")
     p.add_argument("-o", "--output", required=True, metavar="FER.npz", help="fer file to write")
     p.add_argument("--json", metavar="PATH", help="also write a summary as JSON")
@@ -69,10 +76,14 @@ def run(args: argparse.Namespace) -> int:
         )
         base = ISPParams()
         isp_params = replace(base, saw=replace(base.saw, n_max=args.neurons))
+        fe = {}
         if args.saliency is not None:
-            isp_params = replace(
-                isp_params, frontend=replace(base.frontend, saliency_filter=args.saliency)
-            )
+            fe["saliency_filter"] = args.saliency
+        if args.box is not None:
+            if args.region != "central":
+                raise BerensonError("--box needs --region central", path="--box")
+            fe["central_half_width_px"], fe["central_half_height_px"] = _box(args.box)
+        isp_params = replace(isp_params, region=args.region, frontend=replace(base.frontend, **fe))
     except ValueError as exc:
         raise BerensonError(f"bad option: {exc}") from None
     faces = faces_from(args.faces)
@@ -99,3 +110,13 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         write_json(args.json, info)
     return 0
+
+
+def _box(text: str) -> tuple[float, float]:
+    """``HALF_W,HALF_H`` -> two positive floats (ValueError otherwise)."""
+    parts = text.split(",")
+    try:
+        w, h = (float(x) for x in parts)
+    except ValueError:
+        raise ValueError(f"--box wants HALF_W,HALF_H in px, got {text!r}") from None
+    return w, h
