@@ -63,8 +63,10 @@ class ISPParams:
         A frame's reading: the sum of its views' ISP (default), or one vote per view.
     region : {"whole", "central"}
         Where focus points are taken: over the whole frame (the seeds' cited work, default)
-        or only in the front end's central area (its learning-mode box, 160 x 120 px), an
-        option for a partner who keeps the face in the middle of the camera.
+        or only in the front end's central area (its learning-mode box, 160 x 120 px by
+        default; ``frontend.central_half_width_px`` / ``central_half_height_px`` 50 / 60 hold
+        the eyes, nose and mouth of a face at arm's length), an option for a partner who
+        keeps the face in the middle of the camera.
     frontend : the museum's front end with an on-centre saliency filter (:func:`face_frontend`):
         the seeds do not say which filter their face work used, and on the built-in kiosk
         case on-centre teaches as meant 82 % against 63 % for the museum's off-centre
