@@ -93,8 +93,8 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
 
     from berenson.experiments import population as pop
-    from berenson.experiments.population_store import iter_records
-    from berenson.experiments.population_stream import analyse_folder, analyse_records
+    from berenson.experiments.population.store import iter_records
+    from berenson.experiments.population.stream import analyse_folder, analyse_records
 
     def in_memory(study: Any, plans: Any, records: Callable[[], Any]) -> dict:
         return pop.analyse(pop.PopulationResult(study, plans, robots=list(records())))

@@ -13,7 +13,7 @@ from berenson.experiments import datasets as ds
 from berenson.experiments import population as pop
 from berenson.io import write_image, write_text
 
-HERE = Path(__file__).parent / "experiments"
+HERE = Path(__file__).parent / "experiments" / "population"
 
 
 def standin():

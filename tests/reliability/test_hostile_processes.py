@@ -333,7 +333,7 @@ NOTEBOOK = textwrap.dedent(
         import berenson, berenson.cli, berenson.io, berenson.plotting
         import berenson.experiments.survey as sv
         import berenson.experiments.recognition_plots, berenson.experiments.visit_report
-        import berenson.experiments.population_report
+        import berenson.experiments.population.report
         from matplotlib.figure import Figure
         res = sv.analyse_survey(sv.read_answers(sv.EXAMPLE))
         fig = sv.plot_table4(res)
@@ -343,7 +343,7 @@ NOTEBOOK = textwrap.dedent(
         sv.table4_figure(res, sys.argv[1])
         import numpy as np
         from berenson.social.evaluate import plot_confusion
-        from berenson.experiments.population_report import plot_mad
+        from berenson.experiments.population.report import plot_mad
         assert plot_confusion(np.eye(4), ax=mine.subplots()) is mine
         assert isinstance(plot_mad({p: np.eye(3) for p in ("P", "P1", "P2")}, 5), Figure)
     assert "matplotlib.pyplot" not in sys.modules

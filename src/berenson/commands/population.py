@@ -102,8 +102,8 @@ def run(args: argparse.Namespace) -> int:
 
     from berenson.errors import BerensonError
     from berenson.experiments import population as pop
-    from berenson.experiments.population_report import clean_json, write_report
-    from berenson.experiments.population_stream import analyse_folder, analyse_records
+    from berenson.experiments.population.report import clean_json, write_report
+    from berenson.experiments.population.stream import analyse_folder, analyse_records
     from berenson.io import write_json, write_text
 
     try:

@@ -108,7 +108,7 @@ def _run_population(args: argparse.Namespace) -> int:
     from rich.table import Table
 
     from berenson.errors import BerensonError
-    from berenson.experiments.population_report import format_number
+    from berenson.experiments.population.report import format_number
     from berenson.experiments.reproduce import (
         FIRST_TEST_ENTRIES,
         population_tables,

@@ -26,7 +26,7 @@ def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from berenson.commands._common import check_outputs
-    from berenson.experiments.population_report import clean_json
+    from berenson.experiments.population.report import clean_json
     from berenson.experiments.survey import (
         EXAMPLE,
         SurveyParams,

@@ -91,7 +91,7 @@ def write_table5(
     result: dict[str, Any], out_dir: Path, *, entry: str, title: str
 ) -> dict[str, Path]:
     """``<entry>.md`` and ``<entry>.json`` in ``out_dir``."""
-    from berenson.experiments.population_report import markdown_table
+    from berenson.experiments.population.report import markdown_table
 
     n = len(result["seeds"])
     off = ", ".join(result["behaviours_off"]) or "none"

@@ -334,8 +334,8 @@ def run_population_entry(
     (tables, figures, per-robot results and report.html, see ``berenson population``).
     ``first_test``: the dev study's 18-image first test (Table 2, Figs. 16-17)."""
     from berenson.experiments import population as pop
-    from berenson.experiments.population_report import write_report as write_population
-    from berenson.experiments.population_stream import analyse_folder
+    from berenson.experiments.population.report import write_report as write_population
+    from berenson.experiments.population.stream import analyse_folder
 
     first = first_test and kind == "dev"
     data = population_data(kind, data_dir, first_test=first)
@@ -354,7 +354,7 @@ def run_population_entry(
 
 def population_tables(entry: str, summary: dict) -> list[tuple[str, list[str], list[list]]]:
     """(title, header, rows) of the tables an entry shows, the seed's columns included."""
-    from berenson.experiments.population_report import mad_rows, summary_rows, table1_rows
+    from berenson.experiments.population.report import mad_rows, summary_rows, table1_rows
 
     header, rows = summary_rows(summary)
     cap = summary["cap"]
@@ -413,7 +413,7 @@ def population_tables(entry: str, summary: dict) -> list[tuple[str, list[str], l
 
 def write_population_entry(entry: str, summary: dict, folder: Path, out_dir: Path) -> dict:
     """``<entry>.md`` and ``<entry>.json`` beside the study's folder; returns the JSON."""
-    from berenson.experiments.population_report import clean_json, markdown_table
+    from berenson.experiments.population.report import clean_json, markdown_table
 
     figures = {"paladyn2018-fig18": ["fig_mean_iterations.png"],
                "paladyn2018-fig19": ["fig_min_iterations.png"],
@@ -439,7 +439,7 @@ def write_population_entry(entry: str, summary: dict, folder: Path, out_dir: Pat
 
 def run_survey_entry(entry: str, out_dir: Path) -> tuple[dict, str]:
     """The seed's Table III answers analysed as its Table IV; writes ``<entry>.md``/``.json``."""
-    from berenson.experiments.population_report import clean_json
+    from berenson.experiments.population.report import clean_json
     from berenson.experiments.survey import (
         EXAMPLE,
         analyse_survey,

@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from berenson.errors import BerensonError
-from berenson.experiments.population_study import (
+from berenson.experiments.population.study import (
     RESULT_VERSION,
     RobotPlan,
     Study,

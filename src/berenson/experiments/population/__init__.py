@@ -10,9 +10,9 @@ Each robot is one independent task (learn, check, test) so a run spreads over lo
 or a Dask cluster; each result is written atomically as it finishes and a killed run resumes
 without redoing finished robots.
 
-The parts: the study's definition and each robot's history (``population_study``), one
-robot's run (``population_robot``), the run folder's records (``population_store``), where the
-robots run (``population_runners``) and the statistics (``population_stats``); this module
+The parts: the study's definition and each robot's history (``population.study``), one
+robot's run (``population.robot``), the run folder's records (``population.store``), where the
+robots run (``population.runners``) and the statistics (``population.stats``); this module
 runs the whole study, analyses it and sweeps a protocol field, and serves all their names.
 """
 
@@ -36,7 +36,7 @@ from berenson.experiments.datasets import StudyData, check_images
 
 # The study's parts, one module each; their names are served from here too (the public API
 # and what workers, tests and older code import).
-from berenson.experiments.population_robot import (  # noqa: F401
+from berenson.experiments.population.robot import (  # noqa: F401
     _PRELOADED,
     _learn,
     compute_views,
@@ -45,7 +45,7 @@ from berenson.experiments.population_robot import (  # noqa: F401
     recognition_rate,
     run_robot,
 )
-from berenson.experiments.population_runners import (  # noqa: F401
+from berenson.experiments.population.runners import (  # noqa: F401
     PROBE_TIMEOUT_S,
     _dask,
     _die_with_parent,
@@ -56,15 +56,15 @@ from berenson.experiments.population_runners import (  # noqa: F401
     _serial,
     connect_scheduler,
 )
-from berenson.experiments.population_stats import compare_mad, summarise
-from berenson.experiments.population_store import (  # noqa: F401
+from berenson.experiments.population.stats import compare_mad, summarise
+from berenson.experiments.population.store import (  # noqa: F401
     _load_finished,
     _stored_record,
     _write_manifest,
     record_problem,
     robot_path,
 )
-from berenson.experiments.population_study import (  # noqa: F401
+from berenson.experiments.population.study import (  # noqa: F401
     POPULATION_SAW,
     RESULT_VERSION,
     PopulationParams,
@@ -120,7 +120,7 @@ def run_population(
     keep_records
         False (with ``out_dir``): the records stay in the folder only, ``robots`` is empty
         and memory does not grow with the robots; analyse them with
-        :func:`berenson.experiments.population_stream.analyse_folder`.
+        :func:`berenson.experiments.population.stream.analyse_folder`.
     """
     if workers < 1:
         raise BerensonError(f"workers must be >= 1, got {workers}")

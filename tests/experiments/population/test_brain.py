@@ -9,7 +9,7 @@ import pytest
 
 from berenson.experiments import datasets as ds
 from berenson.experiments import population as pop
-from berenson.experiments.population_stats import iteration_of_matching
+from berenson.experiments.population.stats import iteration_of_matching
 
 PARAMS = pop.PopulationParams(n_robots=4, t1_per_object=5, check_per_object=2, n_points=120)
 

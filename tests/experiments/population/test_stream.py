@@ -13,9 +13,9 @@ from hypothesis import strategies as st
 from _population import SMALL, STANDIN
 from berenson.errors import BerensonError
 from berenson.experiments import population as pop
-from berenson.experiments.population_report import write_report
-from berenson.experiments.population_stats import compare_mad, summarise
-from berenson.experiments.population_stream import (
+from berenson.experiments.population.report import write_report
+from berenson.experiments.population.stats import compare_mad, summarise
+from berenson.experiments.population.stream import (
     ImageStats,
     IterationCounts,
     PopulationAccumulator,

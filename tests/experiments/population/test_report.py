@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from _plots import check_plot_api
-from berenson.experiments.population_report import (
+from berenson.experiments.population.report import (
     plot_mad,
     plot_mean_iterations,
     plot_min_iterations,

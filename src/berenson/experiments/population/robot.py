@@ -22,10 +22,10 @@ from berenson.experiments.datasets import (
     load_image,
     sample_centre,
 )
-from berenson.experiments.population_stats import (
+from berenson.experiments.population.stats import (
     iteration_of_matching,
 )
-from berenson.experiments.population_study import (
+from berenson.experiments.population.study import (
     RESULT_VERSION,
     Robot,
     RobotPlan,

@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from berenson.experiments.population_stats import (
+from berenson.experiments.population.stats import (
     capped,
     compare_mad,
     fisher_diversity,

@@ -10,7 +10,7 @@ from _population import SMALL, STANDIN
 from _population import strip as _strip
 from berenson.errors import BerensonError
 from berenson.experiments import population as pop
-from berenson.experiments import population_runners as runners
+from berenson.experiments.population import runners as runners
 
 
 def test_resume_does_not_redo_finished_robots(study, tmp_path, monkeypatch):

@@ -9,7 +9,7 @@ from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
 from berenson.errors import BerensonError
-from berenson.experiments.population_robot import (
+from berenson.experiments.population.robot import (
     _PRELOADED,
     _brain_frontend,
     _check_task,
@@ -19,7 +19,7 @@ from berenson.experiments.population_robot import (
     needed_views,
     run_robot,
 )
-from berenson.experiments.population_study import (
+from berenson.experiments.population.study import (
     RobotPlan,
     Study,
 )

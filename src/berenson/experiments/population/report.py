@@ -149,7 +149,7 @@ def write_report(
     an HTML page into ``folder``; returns what was written.
 
     ``mats``: each population's (robots, images) raw iterations, or its per-image statistics
-    (:class:`~berenson.experiments.population_stream.ImageStats`) from a streamed analysis,
+    (:class:`~berenson.experiments.population.stream.ImageStats`) from a streamed analysis,
     which wrote the ``iterations_*.csv`` files itself as it read the robots.
     """
     f = Path(folder)
@@ -212,7 +212,7 @@ _POP_COLOURS = {"P": "#7f7f7f", "P1": "#1f4fe0", "P2": "#e41a1c"}
 
 def _per_image(mats: dict[str, Any], cap: int) -> dict[str, Any]:
     """Each population's per-image statistics: given (ImageStats), or of its matrix."""
-    from berenson.experiments.population_stream import ImageStats
+    from berenson.experiments.population.stream import ImageStats
 
     return {p: m if isinstance(m, ImageStats) else ImageStats.from_matrix(m, cap)
             for p, m in mats.items()}  # fmt: skip

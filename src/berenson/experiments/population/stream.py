@@ -28,15 +28,15 @@ from typing import Any
 
 import numpy as np
 
-from berenson.experiments.population_stats import (
+from berenson.experiments.population.stats import (
     MadComparison,
     PopulationSummary,
     capped,
     fisher_diversity,
     mad,
 )
-from berenson.experiments.population_store import iter_records
-from berenson.experiments.population_study import RobotPlan, Study
+from berenson.experiments.population.store import iter_records
+from berenson.experiments.population.study import RobotPlan, Study
 from berenson.io import atomic_open
 
 POPS = ("P", "P1", "P2")
@@ -64,7 +64,7 @@ class ImageStats:
                    (r >= 0).any(axis=0))  # fmt: skip
 
     def summary(self) -> PopulationSummary:
-        """This group's column of Tables 2-4 (as :func:`population_stats.summarise`)."""
+        """This group's column of Tables 2-4 (as :func:`population.stats.summarise`)."""
         succ = int(self.success.sum())
         return PopulationSummary(
             n_robots=self.n_robots,
@@ -136,7 +136,7 @@ class IterationCounts:
 
 
 def compare_counts(p1: IterationCounts, p2: IterationCounts) -> MadComparison:
-    """:func:`population_stats.compare_mad` from two groups' counts."""
+    """:func:`population.stats.compare_mad` from two groups' counts."""
     a, b = p1.stats(), p2.stats()
     s1, s2 = a.success, b.success
     trial = s1 | s2
@@ -181,7 +181,7 @@ class _Mean:
 
 class PopulationAccumulator:
     """Tables 1-4, the MAD comparison and the P1 "unchanged" counts, fed one robot record
-    (as :func:`population_robot.run_robot` returns it) at a time."""
+    (as :func:`population.robot.run_robot` returns it) at a time."""
 
     def __init__(self, n_images: int, cap: int) -> None:
         self.n_images, self.cap = n_images, cap
