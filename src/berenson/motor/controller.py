@@ -22,6 +22,7 @@ from berenson.motor.behaviours import (
     JoystickCommand,
     RouteFollower,
     SwitchParams,
+    camera_angle_rad,
     joystick_input,
     obstacle_input,
     scan_readings,
@@ -49,6 +50,12 @@ class HabituationParams:
     attraction : minimum appreciation pull that counts as "a liked artwork in front".
     front_range_m : the laser straight ahead must read less than this (close to it).
     aligned_deg : the liked direction must be within this angle of the heading.
+    memory_s : after a stop, the spot stopped at stays habituated this long: a liked view
+        whose direction passes within ``memory_radius_m`` of it counts with ``memory_gain``
+        times its vision strength (before the appreciation cap), so appreciation does not draw the robot back to the same artwork
+        phase after phase (issue 13; 0 = off, the seeds' future work as first built).
+    memory_gain : the strength left to a view of a habituated artwork, in [0, 1].
+    memory_radius_m : how close to a habituated spot a liked direction must pass.
     """
 
     enabled: bool = False
@@ -57,13 +64,20 @@ class HabituationParams:
     attraction: float = 0.4
     front_range_m: float = 1.2
     aligned_deg: float = 15.0
+    memory_s: float = 90.0
+    memory_gain: float = 0.2
+    memory_radius_m: float = 1.0
 
     def __post_init__(self) -> None:
-        for name in ("stop_s", "refractory_s", "front_range_m", "aligned_deg"):
+        for name in ("stop_s", "refractory_s", "front_range_m", "aligned_deg", "memory_radius_m"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name} must be > 0")
         if not 0 <= self.attraction <= 1:
             raise ValueError("attraction must be in [0, 1]")
+        if not self.memory_s >= 0:
+            raise ValueError("memory_s must be >= 0")
+        if not 0 <= self.memory_gain <= 1:
+            raise ValueError("memory_gain must be in [0, 1]")
 
 
 @dataclass(frozen=True)
@@ -129,6 +143,9 @@ class MotorController:
         self._stop_left_s = 0.0
         self._refractory_left_s = 0.0
         self.stops = 0
+        self._xy_m: tuple[float, float] | None = None
+        # habituated spots: [x_m, y_m, seconds left]
+        self.habituated: list[list[float]] = []
 
     def observe(
         self,
@@ -141,7 +158,12 @@ class MotorController:
         other_px: float | None = None,
     ) -> None:
         """Feed one vision answer (winner column, value, strength) to appreciation
-        (``other_px``: the best other object in view after a negative winner)."""
+        (``other_px``: the best other object in view after a negative winner).
+        A liked view pointing at a habituated spot counts ``memory_gain`` times its strength."""
+        if label == "positive" and self.habituated and self._xy_m is not None:
+            target = heading_rad + camera_angle_rad(x_px)
+            if self._points_at_habituated(target):
+                strength *= self.params.habituation.memory_gain
         self.appreciation.observe(heading_rad, x_px, label, strength, dt_s, other_px=other_px)
 
     def step(
@@ -156,6 +178,10 @@ class MotorController:
         """One 10 Hz tick from the compass, odometry position and range scan."""
         p = self.params
         dt = p.dt_s
+        self._xy_m = (x_m, y_m)
+        for spot in self.habituated:
+            spot[2] -= dt
+        self.habituated = [spot for spot in self.habituated if spot[2] > 0]
         phase = self.switch.step(
             dt,
             hold=self.appreciation.attraction > 0.5 * p.explore_off_attraction,
@@ -214,6 +240,12 @@ class MotorController:
             elif self._refractory_left_s <= 0 and self._liked_in_front(heading_rad, scan):
                 self._stop_left_s = hab.stop_s
                 self.stops += 1
+                if hab.memory_s > 0:
+                    d = self._front_range_m(scan)
+                    self.habituated.append([
+                        x_m + d * math.cos(heading_rad), y_m + d * math.sin(heading_rad),
+                        hab.memory_s,
+                    ])  # fmt: skip
                 habituating = True
             if habituating:
                 v, w = 0.0, 0.0
@@ -242,7 +274,26 @@ class MotorController:
             hab.aligned_deg
         ):
             return False
+        return self._front_range_m(scan) < hab.front_range_m
+
+    @staticmethod
+    def _front_range_m(scan: RangeScan) -> float:
+        """The laser's shortest reading within 10 degrees of straight ahead (inf if none)."""
         la = np.asarray(scan.laser_angles_rad)
         lr = np.asarray(scan.laser_m)
         front = np.abs(la) <= math.radians(10.0)
-        return bool(front.any() and lr[front].min() < hab.front_range_m)
+        return float(lr[front].min()) if front.any() else math.inf
+
+    def _points_at_habituated(self, direction_rad: float) -> bool:
+        """Whether the ray from the robot along ``direction_rad`` passes a habituated spot."""
+        if self._xy_m is None:
+            return False
+        x, y = self._xy_m
+        ux, uy = math.cos(direction_rad), math.sin(direction_rad)
+        radius = self.params.habituation.memory_radius_m
+        for sx, sy, _ in self.habituated:
+            dx, dy = sx - x, sy - y
+            along = dx * ux + dy * uy
+            if along > -radius and abs(dx * uy - dy * ux) < radius:
+                return True
+        return False
