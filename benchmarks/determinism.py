@@ -62,7 +62,7 @@ def answers_digest() -> str:
 
 def visit_digest() -> str:
     """SHA-256 (hex) of a 20 s visit: summary without timing fields, trajectory, timeline."""
-    from berenson.experiments.visit import VisitParams, run_visit
+    from berenson.experiments.visit.run import VisitParams, run_visit
 
     p = VisitParams(visit_s=20.0, teach_distances_m=(2.0,), teach_offsets_m=(0.0,),
                     neutral_views=4, snapshots=2)  # fmt: skip

@@ -35,7 +35,7 @@ class RunningVisit:
     ) -> None:
         import threading
 
-        from berenson.experiments.visit import VisitParams
+        from berenson.experiments.visit.run import VisitParams
         from berenson.live.session import VisitSession
 
         self.params = VisitParams(visit_s=visit_s, snapshots=0, neutral_views=4)
@@ -46,7 +46,7 @@ class RunningVisit:
         self.thread = threading.Thread(target=self._run, daemon=True)
 
     def _run(self) -> None:
-        from berenson.experiments.visit import run_visit
+        from berenson.experiments.visit.run import run_visit
         from berenson.live.dashboard import VisitAborted
 
         try:

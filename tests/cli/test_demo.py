@@ -91,7 +91,7 @@ def test_demo_show_doubt(tmp_path, capsys) -> None:
 
 
 def test_pooled_doubt_counts_frames() -> None:
-    from berenson.experiments.visit import summarise_visits
+    from berenson.experiments.visit.run import summarise_visits
 
     base = {"approach_ratio": 2.0, "time_near_liked_s": 1.0, "time_near_disliked_s": 0.0,
             "collisions": 0, "distance_m": 1.0, "learned_agrees_with_taught": 1.0,

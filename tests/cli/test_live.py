@@ -55,7 +55,7 @@ def test_gif_when_no_mp4_encoder(tmp_path, monkeypatch):
 
     monkeypatch.setattr(recording, "write_mp4", lambda *a, **k: None)
     rec = recording.VisitRecorder()
-    from berenson.experiments.visit import VisitParams, run_visit
+    from berenson.experiments.visit.run import VisitParams, run_visit
 
     run_visit(VisitParams(visit_s=3.0, snapshots=0, neutral_views=1), rng=1, observer=rec)
     path = rec.write(tmp_path)

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from berenson.experiments.visit import VisitParams, run_visit
+from berenson.experiments.visit.run import VisitParams, run_visit
 from berenson.live.observer import Observers, VisitObserver
 from berenson.motor.behaviours import JoystickCommand
 

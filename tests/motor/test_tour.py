@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from berenson.experiments.visit import rooms_reached
+from berenson.experiments.visit.run import rooms_reached
 from berenson.motor.behaviours import BehaviourParams, RouteFollower
 from berenson.motor.controller import MotorController, MotorParams
 from berenson.world.museum import default_museum

@@ -332,7 +332,7 @@ NOTEBOOK = textwrap.dedent(
     with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
         import berenson, berenson.cli, berenson.io, berenson.plotting
         import berenson.experiments.survey as sv
-        import berenson.experiments.recognition_plots, berenson.experiments.visit_report
+        import berenson.experiments.recognition_plots, berenson.experiments.visit.report
         import berenson.experiments.population.report
         from matplotlib.figure import Figure
         res = sv.analyse_survey(sv.read_answers(sv.EXAMPLE))

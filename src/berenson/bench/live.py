@@ -15,7 +15,7 @@ from berenson.bench import register
 
 
 def _visit_params(visit_s: float):
-    from berenson.experiments.visit import VisitParams
+    from berenson.experiments.visit.run import VisitParams
 
     return VisitParams(visit_s=visit_s, snapshots=0, neutral_views=4)
 
@@ -51,7 +51,7 @@ def _pages_fps(url: str, n_pages: int, window_s: float) -> tuple[float, float]:
 
 
 def _dashboard(visit_s: float, window_s: float) -> dict[str, float]:
-    from berenson.experiments.visit import run_visit
+    from berenson.experiments.visit.run import run_visit
     from berenson.live.dashboard import VisitAborted
     from berenson.live.session import VisitSession
 
@@ -82,7 +82,7 @@ def _realtime(visit_s: float, pairs: int) -> dict[str, float]:
     page reading the dashboard, alternated ``pairs`` times (the machine is shared: medians)."""
     from websockets.sync.client import connect
 
-    from berenson.experiments.visit import run_visit
+    from berenson.experiments.visit.run import run_visit
     from berenson.live.session import VisitSession
 
     alone, watched, got = [], [], [0]

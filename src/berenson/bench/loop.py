@@ -45,7 +45,7 @@ def bench_loop(quick: bool) -> dict[str, float | int | str]:
 
 def _bench_loop(quick: bool, museum, visit_s: float) -> dict[str, float | int | str]:
     from berenson.brain import Brain, BrainParams
-    from berenson.experiments.visit import (
+    from berenson.experiments.visit.run import (
         LABELS,
         VisitParams,
         run_visit,

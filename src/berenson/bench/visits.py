@@ -1,6 +1,6 @@
 """Benchmark ``visits``: ``demo --repeat 8 --workers 2`` against the same 8 visits serially.
 
-Both runs go through :func:`~berenson.experiments.visit_parallel.run_visits` (the visit and
+Both runs go through :func:`~berenson.experiments.visit.parallel.run_visits` (the visit and
 its rendered report per seed) into fresh temporary folders; the per-seed results are checked
 equal. ``machine_two_process_speedup`` (the population benchmark's fixed workload, measured
 here in the same run) is what two processes can gain on this machine at this moment.
@@ -18,8 +18,8 @@ from berenson.bench import register
 def bench_visits(quick: bool) -> dict[str, float | int | str]:
     """Seconds for N visits with one process and with two worker processes."""
     from berenson.bench.population import machine_two_process_speedup
-    from berenson.experiments.visit import VisitParams
-    from berenson.experiments.visit_parallel import TIMING_KEYS, run_visits
+    from berenson.experiments.visit.parallel import TIMING_KEYS, run_visits
+    from berenson.experiments.visit.run import VisitParams
 
     n = 2 if quick else 8
     params = VisitParams(visit_s=2.0 if quick else 30.0, vision_hz=5.0 if quick else 15.0)

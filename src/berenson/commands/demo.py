@@ -92,9 +92,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from rich.console import Console
 
-    from berenson.experiments.visit import VisitParams, run_visit, summarise_visits
-    from berenson.experiments.visit_report import write_report, write_seeds_report
-    from berenson.experiments.visit_text import pooled_lines, seed_line
+    from berenson.experiments.visit.report import write_report, write_seeds_report
+    from berenson.experiments.visit.run import VisitParams, run_visit, summarise_visits
+    from berenson.experiments.visit.text import pooled_lines, seed_line
 
     if not (math.isfinite(args.minutes) and 0 < args.minutes <= 600):
         raise BerensonError(f"must be in (0, 600], got {args.minutes:g}", path="--minutes")
@@ -188,8 +188,8 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _run_parallel(args: argparse.Namespace, params, museum, seeds: list[int], quiet: bool) -> list:
-    """The visits on local processes or Dask (experiments.visit_parallel): summaries in seed order."""
-    from berenson.experiments.visit_parallel import run_visits
+    """The visits on local processes or Dask (experiments.visit.parallel): summaries in seed order."""
+    from berenson.experiments.visit.parallel import run_visits
 
     if args.workers < 1:
         raise BerensonError(f"must be >= 1, got {args.workers}", path="--workers")
@@ -199,7 +199,7 @@ def _run_parallel(args: argparse.Namespace, params, museum, seeds: list[int], qu
         )
     summaries = run_visits(params, seeds, args.out, museum=museum, workers=args.workers,
                            scheduler=args.scheduler, progress=not quiet)  # fmt: skip
-    from berenson.experiments.visit_text import seed_line
+    from berenson.experiments.visit.text import seed_line
 
     for seed, s in zip(seeds, summaries, strict=True):
         print(seed_line(seed, s), flush=True)
@@ -231,7 +231,7 @@ def _progress(console, quiet: bool, total_s: float) -> Iterator[Callable[[float]
 
 
 def _print_visit(result, files: dict) -> None:
-    from berenson.experiments.visit_text import visit_lines
+    from berenson.experiments.visit.text import visit_lines
 
     s = result.summary
     print("\n".join(visit_lines(result)))

@@ -201,14 +201,14 @@ def _run_readability(args: argparse.Namespace) -> int:
     from rich.table import Table
 
     from berenson.errors import BerensonError
-    from berenson.experiments.readability import (
+    from berenson.experiments.reproduce import ENTRIES
+    from berenson.experiments.visit.readability import (
         TABLE5_HEADER,
         run_table5,
         table5_rows,
         write_table5,
     )
-    from berenson.experiments.reproduce import ENTRIES
-    from berenson.experiments.visit import VisitParams
+    from berenson.experiments.visit.run import VisitParams
 
     if not 1 <= args.visits <= 1000:
         raise BerensonError(f"must be in [1, 1000], got {args.visits}", path="--visits")

@@ -13,7 +13,7 @@ Three families:
   (``builtin``) the test has 18 images.
 - **survey** (RO-MAN 2017 Table IV): the two-group statistics of the seed's Table III answers.
 - **readability** (RO-MAN 2017 Table V): simulated visitors watch visits of the default museum
-  (:mod:`berenson.experiments.readability`).
+  (:mod:`berenson.experiments.visit.readability`).
 """
 
 from __future__ import annotations

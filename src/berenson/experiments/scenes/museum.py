@@ -1,6 +1,6 @@
 """Museum scenes: the simulated camera's own views, several artworks in the frame.
 
-Learning follows the visit's teaching (``experiments/visit.py``): one visitor's judgement
+Learning follows the visit's teaching (``experiments/visit/run.py``): one visitor's judgement
 (positive or negative) of every artwork of the museum, the robot centred on each artwork from
 the teaching poses, and views of walls, floor and benches along the route taught neutral.
 Test views are taken from random poses in front of an artwork (1.5-4.5 m, up to 1.5 m aside,
@@ -40,7 +40,7 @@ def build_museum_scenes(
 ) -> SceneSet:
     """Render the built-in museum's teaching and test views (see the module doc)."""
     from berenson.body.robot import Pose
-    from berenson.experiments.visit import VisitParams, _teaching_poses, teaching_judgements
+    from berenson.experiments.visit.run import VisitParams, _teaching_poses, teaching_judgements
     from berenson.world.camera import get_camera
     from berenson.world.museum import default_museum
     from berenson.world.sim import SimParams

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from berenson.experiments import observers as ob
+from berenson.experiments.visit import observers as ob
 from berenson.world.museum import default_museum
 
 

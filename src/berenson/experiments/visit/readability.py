@@ -1,7 +1,7 @@
 """RO-MAN 2017 Table V from simulated observers over several visits (``reproduce roman2017-table5``).
 
 Each visit (default museum, default length, one seed each) is watched by the visitors of
-:mod:`berenson.experiments.observers`; their marks are pooled into Table V, with each group's
+:mod:`berenson.experiments.visit.observers`; their marks are pooled into Table V, with each group's
 rate over the visits (mean, sd, range) beside the seeds'.
 """
 
@@ -12,7 +12,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from berenson.experiments.observers import SEEDS_TABLE5, pool_table5
+from berenson.experiments.visit.observers import SEEDS_TABLE5, pool_table5
 from berenson.io import write_json, write_text
 
 
@@ -24,7 +24,7 @@ def run_table5(
 ) -> dict[str, Any]:
     """Visit once per seed with ``params`` (a ``VisitParams``); return the pooled Table V, the
     per-visit tables and the visits' figures that go with readability."""
-    from berenson.experiments.visit import run_visit
+    from berenson.experiments.visit.run import run_visit
 
     per_visit = []
     for k, seed in enumerate(seeds):
@@ -56,7 +56,7 @@ def run_table5(
 
 
 def _off(params: Any) -> list[str]:
-    from berenson.experiments.visit import _behaviours_off
+    from berenson.experiments.visit.run import _behaviours_off
 
     return _behaviours_off(params.motor)
 

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from _plots import check_plot_api
-from berenson.experiments.visit import SEED_COLUMNS, VisitResult
-from berenson.experiments.visit_report import plot_seeds, plot_timeline
+from berenson.experiments.visit.report import plot_seeds, plot_timeline
+from berenson.experiments.visit.run import SEED_COLUMNS, VisitResult
 
 
 @pytest.fixture(scope="module")

@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
-from berenson.experiments.observers import SEEDS_TABLE5
+from berenson.experiments.visit.observers import SEEDS_TABLE5
 
 #: Aims of issue 13 for every visit of the default length.
 AIM_APPROACH_RATIO = 2.0

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from berenson.experiments import visit as V
+from berenson.experiments.visit import run as V
 
 FAST = V.VisitParams(
     visit_s=12.0,
@@ -175,7 +175,7 @@ def test_neutral_views_do_not_follow_the_route(museum) -> None:
 def test_report_files(result, tmp_path) -> None:
     import json
 
-    from berenson.experiments.visit_report import write_report
+    from berenson.experiments.visit.report import write_report
 
     files = write_report(result, tmp_path / "rep")
     for p in files.values():
@@ -191,7 +191,7 @@ def test_report_files(result, tmp_path) -> None:
     # the timeline the observers watch, again from the CSV: the same marks
     import csv
 
-    from berenson.experiments.observers import observe, observe_visit
+    from berenson.experiments.visit.observers import observe, observe_visit
 
     rows = list(csv.DictReader(files["timeline_csv"].read_text().splitlines()))
     assert len(rows) == len(result.timeline["t_s"]) and rows[0]["expression"] in (
@@ -213,7 +213,7 @@ def test_report_files(result, tmp_path) -> None:
 
 
 def test_map_stays_legible_on_a_large_museum(museum, tmp_path) -> None:
-    from berenson.experiments.visit_tables import map_figure
+    from berenson.experiments.visit.tables import map_figure
 
     small = map_figure(museum, trajectory=None, learned={}, taught={})
     big_plan = type(museum)(**{**museum.__dict__, "outline": museum.outline * 5, "_cache": {}})
@@ -277,7 +277,7 @@ def test_disliked_artwork_is_turned_from(museum) -> None:
 
 
 def test_summarise_visits_pools_frames_and_seconds() -> None:
-    from berenson.experiments.visit import SEED_COLUMNS, summarise_visits
+    from berenson.experiments.visit.run import SEED_COLUMNS, summarise_visits
 
     def readability(few_right: int, few_obs: int, often_right: int, often_obs: int) -> dict:
         def row(r: int, o: int) -> dict:

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from _plots import check_plot_api
-from berenson.experiments.visit import VisitResult
-from berenson.experiments.visit_tables import map_figure, plot_map, write_map
+from berenson.experiments.visit.run import VisitResult
+from berenson.experiments.visit.tables import map_figure, plot_map, write_map
 
 
 @pytest.fixture(scope="module")

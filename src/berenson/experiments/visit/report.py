@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 
 from berenson.body.head import EXPRESSIONS
-from berenson.experiments.visit import VisitResult
+from berenson.experiments.visit.run import VisitResult
 from berenson.io import write_image, write_json, write_text
 
 #: Value colours (RGB): red positive, blue negative, yellow neutral, pink surprise.
@@ -145,7 +145,7 @@ def write_report(result: VisitResult, out_dir: str | Path) -> dict[str, Path]:
     }
     write_json(files["summary"], result.summary)
     files["timeline_csv"] = write_timeline_csv(result, out / "timeline.csv")
-    from berenson.experiments.visit_tables import write_map
+    from berenson.experiments.visit.tables import write_map
 
     write_map(result, files["map"])
     plot_timeline(result, files["timeline"])
@@ -172,7 +172,7 @@ def _fmt(v: Any) -> str:
 
 
 def _html(result: VisitResult, snaps: list[tuple[str, dict[str, Any]]]) -> str:
-    from berenson.experiments.visit_tables import html_table, readability_html, summary_rows
+    from berenson.experiments.visit.tables import html_table, readability_html, summary_rows
 
     s = result.summary
     rows = html_table(["figure", "value", "what it means"], summary_rows(s))
@@ -242,7 +242,7 @@ def write_seeds_report(agg: dict[str, Any], out_dir: str | Path) -> dict[str, Pa
     import csv
     import io
 
-    from berenson.experiments.visit import SEED_COLUMNS
+    from berenson.experiments.visit.run import SEED_COLUMNS
 
     out = Path(out_dir)
     files = {"json": out / "seeds.json", "csv": out / "seeds.csv", "png": out / "seeds.png", "html": out / "seeds.html"}  # fmt: skip
@@ -265,7 +265,7 @@ def write_seeds_report(agg: dict[str, Any], out_dir: str | Path) -> dict[str, Pa
         ) + "</tr>"
         for r in rows
     )  # fmt: skip
-    from berenson.experiments.visit_tables import html_table, table5_header, table5_rows
+    from berenson.experiments.visit.tables import html_table, table5_header, table5_rows
 
     n = len(rows)
     pooled = html_table(["figure", "value", "what it means"], [

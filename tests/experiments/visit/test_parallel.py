@@ -9,8 +9,8 @@ import pytest
 
 from berenson.cli import main
 from berenson.errors import BerensonError
-from berenson.experiments import visit_parallel as vp
-from berenson.experiments.visit import VisitParams, run_visit
+from berenson.experiments.visit import parallel as vp
+from berenson.experiments.visit.run import VisitParams, run_visit
 
 SHORT = VisitParams(visit_s=2.0, vision_hz=5.0, teach_distances_m=(2.0,), teach_offsets_m=(0.0,),
                     neutral_views=2, snapshots=1)  # fmt: skip

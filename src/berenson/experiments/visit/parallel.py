@@ -22,7 +22,7 @@ from typing import Any
 
 from berenson.errors import BerensonError
 from berenson.experiments.population import _die_with_parent, _one_cv2_thread, connect_scheduler
-from berenson.experiments.visit import VisitParams
+from berenson.experiments.visit.run import VisitParams
 from berenson.experiments.workers import tune_worker
 from berenson.io import atomic_open, write_json
 
@@ -53,8 +53,8 @@ def seed_dir(out_dir: str | Path, seed: int) -> Path:
 def visit_files(params: VisitParams, museum: Any, seed: int) -> dict[str, bytes]:
     """Run one visit and render its report: ``{file name: bytes}``. Pure in the arguments
     (the task a worker runs)."""
-    from berenson.experiments.visit import run_visit
-    from berenson.experiments.visit_report import write_report
+    from berenson.experiments.visit.report import write_report
+    from berenson.experiments.visit.run import run_visit
 
     result = run_visit(params, museum=museum, rng=seed)
     with tempfile.TemporaryDirectory(prefix="berenson-visit-") as tmp:

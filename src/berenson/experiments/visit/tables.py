@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from berenson.experiments.observers import SEEDS_TABLE5
+from berenson.experiments.visit.observers import SEEDS_TABLE5
 from berenson.plotting import VALUE_COLOURS
 
 

@@ -23,7 +23,7 @@ from berenson._rng import RngLike, as_generator, child_generators
 from berenson.body.head import EXPRESSIONS, Head, HeadParams
 from berenson.body.robot import Pose
 from berenson.body.ssc32 import HeadOutput
-from berenson.experiments.observers import ObserverParams
+from berenson.experiments.visit.observers import ObserverParams
 from berenson.motor.controller import HabituationParams, MotorController, MotorParams
 
 LABELS = ("positive", "negative", "neutral", "surprise")
@@ -464,7 +464,7 @@ def run_visit(
         k: (np.array(v) if k != "activity" else np.array(v, dtype=np.float32))
         for k, v in tl.items()
     }
-    from berenson.experiments.observers import observe
+    from berenson.experiments.visit.observers import observe
 
     watchers = observe(museum, judgements, t_s=timeline["t_s"], xy_m=tl_xy,
                        theta_rad=timeline["heading_rad"], expression=timeline["expression"],
@@ -611,7 +611,7 @@ def summarise_visits(summaries: Sequence[dict[str, Any]], seeds: Sequence[int]) 
         for d in summaries
     )
     agreeing_n = round(agreeing)
-    from berenson.experiments.observers import pool_table5
+    from berenson.experiments.visit.observers import pool_table5
 
     watched = [d["readability"] for d in summaries if "readability" in d]
     obs = sum(r["observations"] for r in watched)

@@ -1,0 +1,35 @@
+"""A visit of the museum: teaching, the robot's walk, its metrics, the simulated observers and
+the reports.
+
+Modules
+-------
+``run`` (the teaching and visiting phases, metrics: ``run_visit``), ``parallel`` (visits on
+local processes or Dask), ``observers`` (simulated visitors who mark what the robot seems to
+like: the seeds' Table V), ``readability`` (Table V over several visits), ``report``
+(HTML/PNG/JSON/CSV), ``tables`` and ``text`` (the map with its legend; tables and printed
+lines in words).
+"""
+
+from berenson.experiments.visit.run import (
+    LABELS,
+    SEED_COLUMNS,
+    VisitParams,
+    VisitResult,
+    rooms_reached,
+    run_visit,
+    summarise_visits,
+    teach,
+    teaching_judgements,
+)
+
+__all__ = [
+    "LABELS",
+    "SEED_COLUMNS",
+    "VisitParams",
+    "VisitResult",
+    "rooms_reached",
+    "run_visit",
+    "summarise_visits",
+    "teach",
+    "teaching_judgements",
+]
