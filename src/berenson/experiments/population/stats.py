@@ -141,14 +141,26 @@ def compare_mad(raw_p1: np.ndarray, raw_p2: np.ndarray, cap: int) -> MadComparis
     if a.ndim != 2 or b.ndim != 2 or a.shape[1] != b.shape[1]:
         raise ValueError(f"need (robots, images) arrays on the same images: {a.shape} {b.shape}")
     s1, s2 = (a >= 0).any(axis=0), (b >= 0).any(axis=0)
-    trial = s1 | s2
     ia, ib = capped(a, cap), capped(b, cap)
     m1, m2 = mad(ia, axis=0), mad(ib, axis=0)
-    close = np.isclose(m1, m2, rtol=0.0, atol=1e-9)
     if a.shape[0] == b.shape[0]:
         same = (np.sort(ia, axis=0) == np.sort(ib, axis=0)).all(axis=0)
     else:
         same = np.zeros(a.shape[1], dtype=bool)
+    return mad_comparison(s1, s2, m1, m2, same)
+
+
+def mad_comparison(
+    s1: np.ndarray, s2: np.ndarray, m1: np.ndarray, m2: np.ndarray, same: np.ndarray
+) -> MadComparison:
+    """The MAD comparison from per-image figures: where each population matches (``s1``,
+    ``s2``), their MADs (``m1``, ``m2``) and where their answers are the same (``same``).
+
+    Shared by :func:`compare_mad` (from the raw iterations) and the streamed statistics (from
+    counts), so that both count the trials, the ties and Fisher's test the same way.
+    """
+    trial = s1 | s2
+    close = np.isclose(m1, m2, rtol=0.0, atol=1e-9)
     n = int(trial.sum())
     p2_more = int((trial & ~close & (m2 > m1)).sum())
     p1_more = int((trial & ~close & (m1 > m2)).sum())

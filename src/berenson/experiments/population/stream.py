@@ -32,8 +32,8 @@ from berenson.experiments.population.stats import (
     MadComparison,
     PopulationSummary,
     capped,
-    fisher_diversity,
     mad,
+    mad_comparison,
 )
 from berenson.experiments.population.store import iter_records
 from berenson.experiments.population.study import RobotPlan, Study
@@ -138,28 +138,11 @@ class IterationCounts:
 def compare_counts(p1: IterationCounts, p2: IterationCounts) -> MadComparison:
     """:func:`population.stats.compare_mad` from two groups' counts."""
     a, b = p1.stats(), p2.stats()
-    s1, s2 = a.success, b.success
-    trial = s1 | s2
-    close = np.isclose(a.mad, b.mad, rtol=0.0, atol=1e-9)
     if a.n_robots == b.n_robots:
         same = (p1.capped_counts() == p2.capped_counts()).all(axis=1)
     else:
-        same = np.zeros(s1.size, dtype=bool)
-    n = int(trial.sum())
-    p2_more = int((trial & ~close & (b.mad > a.mad)).sum())
-    p1_more = int((trial & ~close & (a.mad > b.mad)).sum())
-    p, odds = fisher_diversity(p2_more, p1_more, n)
-    return MadComparison(
-        n_trials=n,
-        identical=int((trial & same).sum()),
-        p2_more=p2_more,
-        p1_more=p1_more,
-        equal=int((trial & close & ~same).sum()),
-        p2_only_success=int((s2 & ~s1).sum()),
-        p1_only_success=int((s1 & ~s2).sum()),
-        fisher_p=p,
-        odds_ratio=odds,
-    )
+        same = np.zeros(a.success.size, dtype=bool)
+    return mad_comparison(a.success, b.success, a.mad, b.mad, same)
 
 
 class _Mean:
