@@ -8,10 +8,6 @@ the winning value, the winning position and the per-view details. It is saved to
 from __future__ import annotations
 
 import dataclasses
-import io
-import json
-import zipfile
-import zlib
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -19,6 +15,14 @@ from typing import Literal
 
 import numpy as np
 
+from berenson.brain.archive import (  # noqa: F401  (check_archive, limits: served here too)
+    MAX_BRAIN_ARRAY_BYTES,
+    MAX_BRAIN_ARRAYS,
+    check_archive,
+    check_numeric,
+    read_archive,
+    write_archive,
+)
 from berenson.brain.where import (
     READOUTS,
     Fields,
@@ -34,7 +38,6 @@ from berenson.brain.where import (
     what_label,
 )
 from berenson.errors import BerensonError
-from berenson.io import atomic_open
 from berenson.neural.lms import LMS, LMSParams
 from berenson.neural.population_code import PopulationCode
 from berenson.neural.saw import SAW, SAWParams
@@ -524,43 +527,21 @@ class Brain:
             "n_learned": self.n_learned_,
         }
         arrays = {
-            "meta_json": np.frombuffer(json.dumps(meta).encode("utf-8"), dtype=np.uint8),
             "saw_weights": self.saw.weights_[:n],
             "saw_last_win": self.saw.last_win_[:n],
             "value_weights": self.values.weights_[:n],
             "theta_lx": self.theta_lx.weights_[:n],
             "theta_ly": self.theta_ly.weights_[:n],
         }
-        with atomic_open(path, "wb") as fh:
-            np.savez_compressed(fh, **arrays)
+        write_archive(path, meta, arrays)
 
     @classmethod
     def load(cls, path: str | Path) -> Brain:
         """Read a brain written by :meth:`save`; one-line BerensonError on any problem."""
-        from berenson.io import read_bytes_checked
-
         p = Path(path)
         if not p.exists():
             raise BerensonError("no such brain file", path=p)
-        raw = read_bytes_checked(p, what="brain file")
-        check_archive(raw, p)
-        try:
-            with np.load(io.BytesIO(raw), allow_pickle=False) as z:
-                arrays = {k: z[k] for k in z.files}
-        except ValueError as exc:
-            if "pickle" in str(exc).lower():
-                raise BerensonError(
-                    "carries pickled objects; refusing to load it", path=p
-                ) from None
-            raise BerensonError(f"not a brain file ({exc})", path=p) from None
-        except (zipfile.BadZipFile, zlib.error, EOFError, OSError) as exc:
-            raise BerensonError(f"truncated or not a brain file ({exc})", path=p) from None
-        if "meta_json" not in arrays:
-            raise BerensonError("not a brain file (no metadata)", path=p)
-        try:
-            meta = json.loads(arrays["meta_json"].tobytes().decode("utf-8"))
-        except (UnicodeDecodeError, json.JSONDecodeError):
-            raise BerensonError("corrupt brain metadata", path=p) from None
+        meta, arrays = read_archive(p, kind="brain")
         if not isinstance(meta, dict) or meta.get("format") != FORMAT:
             raise BerensonError("not a berenson brain file", path=p)
         version = meta.get("format_version")
@@ -580,12 +561,7 @@ class Brain:
             missing = [k for k in need if k not in arrays]
             if missing:
                 raise ValueError(f"missing arrays {missing}")
-            for key in need:
-                a = arrays[key]
-                if a.dtype.kind not in "fiu":
-                    raise ValueError(f"{key} is not numeric ({a.dtype})")
-                if a.dtype.kind == "f" and not np.all(np.isfinite(a)):
-                    raise ValueError(f"{key} holds NaN or infinite values")
+            check_numeric(arrays, need)
             brain.saw.set_weights(arrays["saw_weights"])
             brain.saw.last_win_[:n] = arrays["saw_last_win"]
             brain.saw.step_ = int(arrays["saw_last_win"].max(initial=0))
@@ -604,51 +580,3 @@ class Brain:
         except (KeyError, TypeError, ValueError) as exc:
             raise BerensonError(f"inconsistent brain file ({exc})", path=p) from None
         return brain
-
-
-#: Limits on a brain file, checked on the archive's headers before any array is allocated.
-MAX_BRAIN_ARRAYS = 16
-MAX_BRAIN_ARRAY_BYTES = 256 * 1024 * 1024
-
-
-def check_archive(raw: bytes, p: Path, *, what: str = "brain file") -> None:
-    """Refuse what is not a small ``.npz`` of plain numeric arrays, from its headers only
-    (brain and fer files: ``what`` names the kind in the messages)."""
-    if raw.startswith(b"\x93NUMPY"):
-        raise BerensonError(f"a single .npy array, not a {what} (.npz archive)", path=p)
-    if raw[:1] == b"\x80" and raw[1:2] in (b"\x02", b"\x03", b"\x04", b"\x05"):
-        raise BerensonError(f"a pickle, not a {what}; refusing to load it", path=p)
-    if not raw.startswith(b"PK"):
-        raise BerensonError(f"not a {what} (not an .npz archive)", path=p)
-    try:
-        with zipfile.ZipFile(io.BytesIO(raw)) as zf:
-            members = zf.infolist()
-            if len(members) > MAX_BRAIN_ARRAYS:
-                raise BerensonError(
-                    f"{len(members)} arrays, more than a {what}'s {MAX_BRAIN_ARRAYS}", path=p
-                )
-            for m in members:
-                if m.file_size > MAX_BRAIN_ARRAY_BYTES:
-                    raise BerensonError(
-                        f"array {m.filename} of {m.file_size / 2**20:.0f} MB is larger than the "
-                        f"limit of {MAX_BRAIN_ARRAY_BYTES / 2**20:.0f} MB",
-                        path=p,
-                    )
-                with zf.open(m) as fh:
-                    version = np.lib.format.read_magic(fh)
-                    read_header = (
-                        np.lib.format.read_array_header_1_0
-                        if version == (1, 0)
-                        else np.lib.format.read_array_header_2_0
-                    )
-                    shape, _, dtype = read_header(fh)
-                if dtype.hasobject:
-                    raise BerensonError("carries pickled objects; refusing to load it", path=p)
-                if int(np.prod(shape, dtype=np.float64)) * dtype.itemsize > MAX_BRAIN_ARRAY_BYTES:
-                    raise BerensonError(
-                        f"array {m.filename} of shape {shape} is larger than the limit", path=p
-                    )
-    except BerensonError:
-        raise
-    except (zipfile.BadZipFile, zlib.error, EOFError, OSError, ValueError) as exc:
-        raise BerensonError(f"truncated or not a {what} ({exc})", path=p) from None

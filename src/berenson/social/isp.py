@@ -20,18 +20,14 @@ head's integration of EI, and the recognised expression FE is the WTA of the int
 from __future__ import annotations
 
 import dataclasses
-import io
-import json
-import zipfile
-import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
 
+from berenson.brain.archive import check_numeric, read_archive, write_archive
 from berenson.errors import BerensonError
-from berenson.io import atomic_open
 from berenson.neural.lms import LMS, LMSParams
 from berenson.neural.saw import SAW, SAWParams
 from berenson.social.expressions import VALUES
@@ -194,13 +190,11 @@ class ISP:
             "info": self.info,
         }
         arrays = {
-            "meta_json": np.frombuffer(json.dumps(meta).encode("utf-8"), dtype=np.uint8),
             "saw_weights": self.saw.weights_[:n],
             "saw_last_win": self.saw.last_win_[:n],
             "isp_weights": self.lms.weights_[:n],
         }
-        with atomic_open(path, "wb") as fh:
-            np.savez_compressed(fh, **arrays)
+        write_archive(path, meta, arrays)
 
     @classmethod
     def load(cls, path: str | Path) -> ISP:
@@ -210,28 +204,7 @@ class ISP:
             raise BerensonError("no such fer file", path=p)
         if p.is_dir():
             raise BerensonError("is a folder, not a fer file", path=p)
-        from berenson.brain.brain import check_archive
-        from berenson.io import read_bytes_checked
-
-        raw = read_bytes_checked(p, what="fer file")
-        check_archive(raw, p, what="fer file")
-        try:
-            with np.load(io.BytesIO(raw), allow_pickle=False) as z:
-                arrays = {k: z[k] for k in z.files}
-        except ValueError as exc:
-            if "pickle" in str(exc).lower():
-                raise BerensonError(
-                    "carries pickled objects; refusing to load it", path=p
-                ) from None
-            raise BerensonError(f"not a fer file ({exc})", path=p) from None
-        except (zipfile.BadZipFile, zlib.error, EOFError, OSError) as exc:
-            raise BerensonError(f"truncated or not a fer file ({exc})", path=p) from None
-        if "meta_json" not in arrays:
-            raise BerensonError("not a fer file (no metadata)", path=p)
-        try:
-            meta = json.loads(arrays["meta_json"].tobytes().decode("utf-8"))
-        except (UnicodeDecodeError, json.JSONDecodeError):
-            raise BerensonError("corrupt fer metadata", path=p) from None
+        meta, arrays = read_archive(p, kind="fer")
         if not isinstance(meta, dict):
             raise BerensonError("not a fer file", path=p)
         if meta.get("format") == "berenson-brain":
@@ -251,13 +224,7 @@ class ISP:
                 raise ValueError(f"values {meta['values']}")
             isp = cls(ISPParams.from_dict(meta["params"]))
             n = int(meta["n_neurons"])
-            for k in ("saw_weights", "saw_last_win", "isp_weights"):
-                if k not in arrays:
-                    raise ValueError(f"missing array {k}")
-                if arrays[k].dtype.kind not in "fiu":
-                    raise ValueError(f"{k} is not numeric ({arrays[k].dtype})")
-                if arrays[k].dtype.kind == "f" and not np.all(np.isfinite(arrays[k])):
-                    raise ValueError(f"{k} holds NaN or infinite values")
+            check_numeric(arrays, ("saw_weights", "saw_last_win", "isp_weights"))
             isp.saw.set_weights(arrays["saw_weights"])
             if isp.saw.n_used != n or arrays["isp_weights"].shape != (n, len(VALUES)):
                 raise ValueError("neuron count mismatch")
