@@ -152,13 +152,7 @@ class Partner:
             raise ValueError(f"unknown value {robot_value!r}")
         p, g = self.params, self.rng
         delay = max(0.0, float(g.normal(p.delay_s, p.delay_sd_s)))
-        u = float(g.random())
-        shown: str | None = robot_value
-        if u < p.absent_share:
-            shown = None
-        elif u < p.absent_share + p.wrong_share:
-            others = [v for v in VALUES if v != robot_value]
-            shown = others[int(g.integers(len(others)))]
+        shown = self._shown(robot_value)
         im = self._draw(robot_value, shown, t_s + delay, absent=shown is None)
         i = bisect.bisect_right(self._times, im.t_s)
         self._times.insert(i, im.t_s)
@@ -201,17 +195,23 @@ class Partner:
             img = img + np.random.default_rng(seed).normal(0, p.noise_sd, img.shape)
         return np.clip(img, 0, 255).astype(np.uint8)
 
+    def _shown(self, meant: str) -> str | None:
+        """What the face shows when ``meant`` is meant: ``None`` (absent) with
+        ``absent_share``, another value (uniformly) with ``wrong_share``, else ``meant``."""
+        p, g = self.params, self.rng
+        u = float(g.random())
+        if u < p.absent_share:
+            return None
+        if u < p.absent_share + p.wrong_share:
+            others = [v for v in VALUES if v != meant]
+            return others[int(g.integers(len(others)))]
+        return meant
+
     def show(self, value: str, *, frames: int, frame_hz: float) -> list[np.ndarray]:
         """The partner shows ``value`` (a visitor's judgement) for ``frames`` frames: no delay
         (the robot reads once the face is set), wrong and absent shares as in imitation."""
-        p, g = self.params, self.rng
-        u = float(g.random())
-        shown: str | None = value
-        if u < p.absent_share:
-            shown = None
-        elif u < p.absent_share + p.wrong_share:
-            others = [v for v in VALUES if v != value]
-            shown = others[int(g.integers(len(others)))]
+        g = self.rng
+        shown = self._shown(value)
         im = self._draw(value, shown, 0.0, absent=shown is None)
         t0 = float(g.uniform(0, 1000.0))
         return [self.render(im, t0 + k / frame_hz) for k in range(frames)]
