@@ -21,6 +21,7 @@ import numpy as np
 from berenson.live.messages import MessageError, choice, number
 from berenson.live.observer import VisitObserver
 from berenson.live.panels import MapView, answer_labels, camera_panel, encode_jpeg, encode_png
+from berenson.live.trace import MotorTrace
 
 #: Speeds the page offers (multiples of real time; 0 = as fast as the machine goes).
 SPEEDS = (0.0, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0)
@@ -78,9 +79,7 @@ class LiveVisit(VisitObserver):
         self._last_build = -math.inf
         self._map: MapView | None = None
         self.hello: dict[str, Any] = {"type": "hello", "state": "teaching"}
-        self._activity = np.zeros(0)
-        self._headings: list[float] = []
-        self._path: list[tuple[float, float]] = []
+        self._trace = MotorTrace()
         self._face_key: tuple[int, ...] | None = None
         self._face_b64 = ""
         self.t_s = 0.0
@@ -125,11 +124,7 @@ class LiveVisit(VisitObserver):
             return JoystickCommand(j[0])
 
     def on_motor(self, t_s: float, output: Any, robot: Any) -> None:
-        a = np.asarray(output.activity, float)
-        self._activity = a.reshape(-1, 5).mean(axis=1) if a.size % 5 == 0 else a
-        p = robot.pose
-        self._headings.append(math.degrees(p.theta_rad))
-        self._path.append((p.x_m, p.y_m))
+        self._trace.add(output, robot)
         self._pace(t_s, hold=True)
         if self.aborted:
             raise VisitAborted("the visit was stopped")
@@ -175,7 +170,7 @@ class LiveVisit(VisitObserver):
             self._face_key = key
             self._face_b64 = _b64(encode_jpeg(draw_face(dofs, size_px=160), quality=85))
         pose = robot.pose
-        path = np.asarray(self._path[-2000:], float).reshape(-1, 2)
+        path = np.asarray(self._trace.path[-2000:], float).reshape(-1, 2)
         if len(path) > 500:
             path = path[:: int(math.ceil(len(path) / 500))]
         wall = self.clock() - (self._t_wall_start or self._wall0)
@@ -188,9 +183,9 @@ class LiveVisit(VisitObserver):
                 "ambiguity": round(float(answer.ambiguity), 3),
                 "feeling": [round(float(v), 3) for v in np.asarray(answer.feeling)],
             },
-            "field": [round(float(v), 3) for v in self._activity],
+            "field": [round(float(v), 3) for v in self._trace.activity],
             "heading_deg": round(math.degrees(pose.theta_rad), 1),
-            "headings": [round(v, 1) for v in self._headings[-300:]],
+            "headings": [round(v, 1) for v in self._trace.headings[-300:]],
             "pose": [round(pose.x_m, 2), round(pose.y_m, 2), round(pose.theta_rad, 3)],
             "path": np.round(path, 2).tolist(),
             "visitors": np.round(np.asarray(robot.visitors.circles())[:, :2], 2).tolist(),

@@ -16,6 +16,7 @@ import numpy as np
 
 from berenson.live.observer import VisitObserver
 from berenson.live.panels import MapView, answer_labels, camera_panel, field_panel, fit_height
+from berenson.live.trace import MotorTrace
 
 log = logging.getLogger(__name__)
 
@@ -40,20 +41,14 @@ class VisitRecorder(VisitObserver):
         self.max_frames = max_frames
         self.frames: list[dict[str, Any]] = []
         self._next_t = 0.0
-        self._activity = np.zeros(0)
-        self._headings: list[float] = []
-        self._path: list[tuple[float, float]] = []
+        self._trace = MotorTrace()
         self._map: MapView | None = None
 
     def on_start(self, museum: Any, learned: dict[str, str]) -> None:
         self._map = MapView(museum, learned, px_per_m=12.0)
 
     def on_motor(self, t_s: float, output: Any, robot: Any) -> None:
-        a = np.asarray(output.activity, float)
-        self._activity = a.reshape(-1, 5).mean(axis=1) if a.size % 5 == 0 else a
-        p = robot.pose
-        self._headings.append(math.degrees(p.theta_rad))
-        self._path.append((p.x_m, p.y_m))
+        self._trace.add(output, robot)
 
     def on_vision(self, t_s: float, image: Any, answer: Any, head: Any, robot: Any) -> tuple[()]:
         if t_s + 1e-9 < self._next_t or len(self.frames) >= self.max_frames:
@@ -63,8 +58,9 @@ class VisitRecorder(VisitObserver):
             "t_s": t_s, "image": np.array(image, copy=True),
             "points": np.asarray(answer.points, float).copy(), "labels": answer_labels(answer),
             "winner": answer.position, "label": answer.label,
-            "activity": self._activity.copy(), "headings": np.array(self._headings[-300:]),
-            "path_len": len(self._path), "pose": robot.pose,
+            "activity": self._trace.activity.copy(),
+            "headings": np.array(self._trace.headings[-300:]),
+            "path_len": len(self._trace.path), "pose": robot.pose,
             "visitors": np.asarray(robot.visitors.circles(), float).copy(),
         })  # fmt: skip
         return ()
@@ -80,7 +76,7 @@ class VisitRecorder(VisitObserver):
         fld = field_panel(f["activity"], heading, f["headings"], height_px=PANEL_HEIGHT_PX)
         panels = [cam, fld]
         if self._map is not None:
-            path = np.array(self._path[: f["path_len"]]).reshape(-1, 2)
+            path = np.array(self._trace.path[: f["path_len"]]).reshape(-1, 2)
             panels.append(
                 fit_height(self._map.draw(path, f["pose"], f["visitors"]), PANEL_HEIGHT_PX)
             )
