@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from _motor import drive  # tests/_motor.py (tests/ is on pythonpath)
 from berenson.body.robot import Pose
 from berenson.motor.behaviours import BehaviourParams, RouteFollower, SwitchParams
 from berenson.motor.controller import MotorController, MotorParams
@@ -83,16 +84,9 @@ def _follow(museum: Museum, stall_s: float, seconds: float) -> tuple[np.ndarray,
     robot = SimRobot(museum, None, rng=0, visitors=[])
     ctrl = MotorController(params, route=museum.route, rng=0)
     ctrl.switch.phase = "route"
-    xy = []
-    for _ in range(round(seconds / params.dt_s)):
-        odo = robot.read_odometry()
-        res = ctrl.step(heading_rad=robot.read_compass(), x_m=odo.x_m, y_m=odo.y_m,
-                        scan=robot.read_ranges())  # fmt: skip
-        robot.command(res.linear_m_s, res.angular_rad_s)
-        robot.step(params.dt_s)
-        xy.append((robot.pose.x_m, robot.pose.y_m))
+    xy = drive(robot, ctrl, seconds)
     assert robot.collisions == 0
-    return np.array(xy), ctrl
+    return xy, ctrl
 
 
 def _near(xy: np.ndarray, p) -> np.ndarray:

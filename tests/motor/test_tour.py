@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from _motor import drive  # tests/_motor.py (tests/ is on pythonpath)
 from berenson.experiments.visit.run import rooms_reached
 from berenson.motor.behaviours import BehaviourParams, RouteFollower
 from berenson.motor.controller import MotorController, MotorParams
@@ -15,16 +16,9 @@ def _walk(museum, seconds: float, seed: int, **sim) -> np.ndarray:
     params = MotorParams()
     robot = SimRobot(museum, None, rng=seed, **sim)
     ctrl = MotorController(params, route=museum.route, rng=seed)
-    xy = []
-    for _ in range(round(seconds / params.dt_s)):
-        odo = robot.read_odometry()
-        res = ctrl.step(heading_rad=robot.read_compass(), x_m=odo.x_m, y_m=odo.y_m,
-                        scan=robot.read_ranges())  # fmt: skip
-        robot.command(res.linear_m_s, res.angular_rad_s)
-        robot.step(params.dt_s)
-        xy.append((robot.pose.x_m, robot.pose.y_m))
+    xy = drive(robot, ctrl, seconds)
     assert robot.collisions == 0
-    return np.array(xy)
+    return xy
 
 
 def test_the_default_museum_is_toured_room_by_room() -> None:
