@@ -130,14 +130,9 @@ def _dask(
     stats: dict,
     check_refs: Sequence[tuple[list[str], str]] = (),
 ) -> Iterator[tuple[RobotPlan, dict]]:
-    try:
+    with dask_session(scheduler) as client:
         from distributed import as_completed
-    except ImportError:
-        raise BerensonError(
-            "--scheduler needs dask[distributed] (pip install 'berenson[dask]')"
-        ) from None
-    client, own = connect_scheduler(scheduler)
-    try:
+
         remote = client.scatter(study, broadcast=True, hash=False)
         parts: list[Any] = []
         n_workers = max(1, len(client.scheduler_info().get("workers", {})))
@@ -173,10 +168,6 @@ def _dask(
                     "finished robots are saved, rerun to resume"
                 ) from None
             yield plan, rec
-    finally:
-        if own:
-            with contextlib.suppress(Exception):
-                client.close()
 
 
 def _precompute_local(study: Study, todo: Sequence[RobotPlan], workers: int) -> None:
@@ -203,6 +194,25 @@ def _precompute_local(study: Study, todo: Sequence[RobotPlan], workers: int) -> 
 
 
 PROBE_TIMEOUT_S = 3.0
+
+
+@contextlib.contextmanager
+def dask_session(scheduler: Any) -> Iterator[Any]:
+    """A Dask client of ``scheduler`` (an address or a ``distributed.Client``) for the length
+    of the block, closed after it when this opened it; a one-line error without Dask."""
+    try:
+        import distributed  # noqa: F401
+    except ImportError:
+        raise BerensonError(
+            "--scheduler needs dask[distributed] (pip install 'berenson[dask]')"
+        ) from None
+    client, own = connect_scheduler(scheduler)
+    try:
+        yield client
+    finally:
+        if own:
+            with contextlib.suppress(Exception):
+                client.close()
 
 
 def connect_scheduler(scheduler: Any) -> tuple[Any, bool]:

@@ -21,7 +21,8 @@ from pathlib import Path
 from typing import Any
 
 from berenson.errors import BerensonError
-from berenson.experiments.population import _die_with_parent, _one_cv2_thread, connect_scheduler
+from berenson.experiments.population import _die_with_parent, _one_cv2_thread
+from berenson.experiments.population.runners import dask_session
 from berenson.experiments.visit.run import VisitParams
 from berenson.experiments.workers import tune_worker
 from berenson.io import atomic_open, write_json
@@ -150,14 +151,9 @@ def _drain(pool: Any, futs: list) -> Iterator[tuple[int, dict[str, bytes]]]:
 def _dask(
     params: VisitParams, museum: Any, todo: Sequence[int], scheduler: Any
 ) -> Iterator[tuple[int, dict[str, bytes]]]:
-    try:
+    with dask_session(scheduler) as client:
         from distributed import as_completed
-    except ImportError:
-        raise BerensonError(
-            "--scheduler needs dask[distributed] (pip install 'berenson[dask]')"
-        ) from None
-    client, own = connect_scheduler(scheduler)
-    try:
+
         # the museum goes to each worker once, not with every task
         remote = client.scatter(museum, broadcast=True, hash=False) if museum is not None else None
         futs = [client.submit(_dask_task, params, remote, s, pure=False) for s in todo]
@@ -171,10 +167,6 @@ def _dask(
                     f"a visit failed on the cluster ({type(exc).__name__}: {exc}); "
                     "finished visits are saved, rerun to resume"
                 ) from None
-    finally:
-        if own:
-            with contextlib.suppress(Exception):
-                client.close()
 
 
 def run_visits(
