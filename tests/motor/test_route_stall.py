@@ -74,12 +74,16 @@ def _partition(route) -> Museum:
     )  # fmt: skip
 
 
-def _follow(museum: Museum, stall_s: float, seconds: float) -> tuple[np.ndarray, MotorController]:
-    """The motor loop following the route alone (no exploration, a route phase throughout)."""
+def _follow(
+    museum: Museum, stall_s: float, seconds: float, unblock_s: float = 0.0
+) -> tuple[np.ndarray, MotorController]:
+    """The motor loop following the route alone (no exploration, a route phase throughout;
+    the unblock rule off unless asked, so that the stall rule is tested alone)."""
     params = MotorParams(
         behaviours=BehaviourParams(route_stall_s=stall_s),
         switching=SwitchParams(route_s=1e6),
         use_exploration=False,
+        unblock_s=unblock_s,
     )
     robot = SimRobot(museum, None, rng=0, visitors=[])
     ctrl = MotorController(params, route=museum.route, rng=0)
@@ -109,6 +113,18 @@ def test_a_waypoint_behind_a_wall_end_is_detoured_then_given_up() -> None:
     assert back > 150  # backed off along the leg (pinned at y 5.6 without the rule) ...
     # ... and, giving (11, 8) up, on toward the next waypoint, out of the local minimum
     assert out[back:, 0].max() > 10.0 and np.hypot(*(out[-1] - stuck[-1])) > 1.5
+
+
+def test_the_unblock_rule_alone_also_gets_the_robot_off_the_wall_end() -> None:
+    route = [[6.5, 3.0], [11.0, 8.0], [11.5, 3.0]]
+    m = _partition(route)
+    stuck, _ = _follow(m, 0.0, 60.0)
+    out, ctrl = _follow(m, 0.0, 60.0, unblock_s=2.0)
+    assert ctrl.unblocks >= 1 and ctrl.route.detours == 0
+    # it turned clear of the partition's end, east of it, and went on past (11, 8): it
+    # stood on the next leg, so the follower moved to the next waypoint
+    assert out[:, 0].max() > 10.0 and stuck[:, 0].max() < 9.5
+    assert ctrl.route.index == 2
 
 
 def test_a_clear_route_needs_no_detour() -> None:

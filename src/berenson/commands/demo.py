@@ -14,6 +14,12 @@ from berenson.errors import BerensonError
 HELP = "teach Berenson, let it visit the simulated museum alone, and write an HTML report"
 
 
+#: What ``--without`` can switch off.
+WITHOUT = (
+    "appreciation", "route", "exploration", "far-teaching", "unblock", "stop-release",
+)  # fmt: skip
+
+
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--minutes",
@@ -54,9 +60,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--head-port", metavar="PORT", default=None, help="SSC-32 serial port for the real head"
     )
     p.add_argument(
-        "--without", action="append", choices=("appreciation", "route", "exploration"), default=[],
-        metavar="BEHAVIOUR",
-        help="switch a behaviour off, for ablations (repeatable): appreciation, route, exploration",
+        "--without", action="append", choices=WITHOUT, default=[], metavar="PART",
+        help="switch a part off, for ablations (repeatable): the behaviours appreciation, route, "
+             "exploration; far-teaching (teach from 1.5-3 m only), unblock (no turning clear of "
+             "a contact), stop-release (every stop lasts its full time)",
     )  # fmt: skip
     p.add_argument(
         "--repeat", type=int, default=1, metavar="N",
@@ -130,6 +137,7 @@ def run(args: argparse.Namespace) -> int:
         visit_s=args.minutes * 60.0, vision_hz=args.vision_hz, habituation=args.habituation,
         motor=_motor_params(args.without), head=HeadParams(show_doubt=args.show_doubt),
         brain_model=args.model,
+        **({"far_teach_distances_m": ()} if "far-teaching" in args.without else {}),
     )  # fmt: skip
 
     def warn(msg: str) -> None:
@@ -213,6 +221,10 @@ def _motor_params(without: list[str]):
     from berenson.motor.controller import MotorParams
 
     mp = MotorParams()
+    if "unblock" in without:
+        mp = replace(mp, unblock_s=0.0)
+    if "stop-release" in without:
+        mp = replace(mp, habituation=replace(mp.habituation, release_attraction=0.0))
     if "appreciation" in without:
         mp = replace(mp, behaviours=replace(mp.behaviours, appreciation_gain=0.0))
     if "route" in without:

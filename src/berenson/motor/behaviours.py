@@ -442,8 +442,9 @@ class SwitchParams:
     equal to ``appreciation_s``, i.e. off) while a liked artwork is pulling. Measured: it
     also prolongs the pull of misrecognised views and lowered the face agreement.
 
-    ``route_s`` was 15 s before issue 13: with it, of two 6-minute visits of the default
-    museum one never left the first room.
+    ``route_s`` was 15 s before issue 13 (with it, of two 6-minute visits of the default
+    museum one never left the first room), then 30 s; 40 s since issue 13's fifth pass (with
+    far teaching, 30 of 32 visits meet every aim against 28 of 32 with 30 s; docs/visit.md).
 
     ``appreciation_idle_s``: an appreciation phase in which no liked artwork has pulled for
     this long ends early and the route takes over (the robot moves on when nothing in view
@@ -451,7 +452,7 @@ class SwitchParams:
     """
 
     appreciation_s: float = 25.0
-    route_s: float = 30.0
+    route_s: float = 40.0
     appreciation_hold_max_s: float = 25.0
     appreciation_idle_s: float = 8.0
 

@@ -22,6 +22,7 @@ from berenson.motor.behaviours import (
     JoystickCommand,
     RouteFollower,
     SwitchParams,
+    bump,
     camera_angle_rad,
     joystick_input,
     obstacle_input,
@@ -56,6 +57,10 @@ class HabituationParams:
         phase after phase (issue 13; 0 = off, the seeds' future work as first built).
     memory_gain : the strength left to a view of a habituated artwork, in [0, 1].
     memory_radius_m : how close to a habituated spot a liked direction must pass.
+    release_attraction : a stop ends early when the pull of what is in front falls below
+        this (the view the robot stopped at is no longer recognised as liked: there is no
+        reason left to stand there; issue 13's fifth pass); 0 = every stop lasts ``stop_s``
+        (before).
     """
 
     enabled: bool = False
@@ -67,6 +72,7 @@ class HabituationParams:
     memory_s: float = 90.0
     memory_gain: float = 0.2
     memory_radius_m: float = 1.0
+    release_attraction: float = 0.2
 
     def __post_init__(self) -> None:
         for name in ("stop_s", "refractory_s", "front_range_m", "aligned_deg", "memory_radius_m"):
@@ -78,11 +84,21 @@ class HabituationParams:
             raise ValueError("memory_s must be >= 0")
         if not 0 <= self.memory_gain <= 1:
             raise ValueError("memory_gain must be in [0, 1]")
+        if not 0 <= self.release_attraction <= self.attraction:
+            raise ValueError("release_attraction must be in [0, attraction]")
 
 
 @dataclass(frozen=True)
 class MotorParams:
     """Everything the motor loop needs; ``dt_s`` = 0.1 s is the seeds' 10 Hz motor rate.
+
+    ``unblock_s``: the robot has stood still this long (something touching it ahead, often a
+    visitor at its shoulder who waits for it to go first, while the field's target stays
+    straight ahead) -> for ``unblock_hold_s`` an input of ``unblock_gain`` pulls the field to
+    the nearest turn of the heading (in 10 degree steps) after which the robot could go
+    ``unblock_free_m`` straight on without touching what it sees (none: the turn with the
+    longest free run), so it turns clear (issue 13's fifth pass; 0 = off, as before).
+    Not during a habituation stop or under the joystick.
 
     ``explore_in_route_phase``: random exploration also during the route phase (before issue
     13 it was; then its bump competed with the route's and the field's hysteresis often kept
@@ -100,10 +116,19 @@ class MotorParams:
     use_route: bool = True
     explore_off_attraction: float = 0.8
     explore_in_route_phase: bool = False
+    unblock_s: float = 2.0
+    unblock_hold_s: float = 3.0
+    unblock_gain: float = 1.5
+    unblock_free_m: float = 1.0
 
     def __post_init__(self) -> None:
         if not self.dt_s > 0:
             raise ValueError("dt_s must be > 0")
+        if not self.unblock_s >= 0:
+            raise ValueError("unblock_s must be >= 0")
+        for name in ("unblock_hold_s", "unblock_gain", "unblock_free_m"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"{name} must be > 0")
         if not self.explore_off_attraction > 0:
             raise ValueError("explore_off_attraction must be > 0")
 
@@ -143,6 +168,10 @@ class MotorController:
         self._stop_left_s = 0.0
         self._refractory_left_s = 0.0
         self.stops = 0
+        self.releases = 0  # stops ended early (release_attraction)
+        self.unblocks = 0  # times the robot turned clear of something touching it ahead
+        self._still_s = 0.0
+        self._unblock: tuple[float, float] | None = None  # (world heading, seconds left)
         self._xy_m: tuple[float, float] | None = None
         # habituated spots: [x_m, y_m, seconds left]
         self.habituated: list[list[float]] = []
@@ -219,6 +248,8 @@ class MotorController:
             elif p.use_exploration:
                 # resume from the heading the route left the robot on, not an old random one
                 self.exploration.heading_rad = None
+        if self._unblock is not None:
+            inputs += bump(self._unblock[0], p.unblock_gain, p.behaviours.input_sigma_deg, self.n)
         nf.step(self.field, inputs, dt, p.field)
         activity = nf.output(self.field.u, p.field)
         w = rotation_speed(activity, heading_rad, p.readout)
@@ -234,6 +265,9 @@ class MotorController:
         if hab.enabled and joystick is None:
             if self._stop_left_s > 0:
                 self._stop_left_s -= dt
+                if self.appreciation.attraction < hab.release_attraction:
+                    self._stop_left_s = 0.0
+                    self.releases += 1
                 habituating = True
                 if self._stop_left_s <= 0:
                     self._refractory_left_s = hab.refractory_s
@@ -249,7 +283,34 @@ class MotorController:
                 habituating = True
             if habituating:
                 v, w = 0.0, 0.0
+        self._watch_still(v, habituating or joystick is not None, heading_rad, scan)
         return MotorOutput(v, w, phase, habituating, activity)
+
+    def _watch_still(self, v: float, exempt: bool, heading_rad: float, scan: RangeScan) -> None:
+        """The unblock rule's clock (see :class:`MotorParams`)."""
+        p = self.params
+        dt = p.dt_s
+        if self._unblock is not None:
+            left = self._unblock[1] - dt
+            self._unblock = (self._unblock[0], left) if left > 0 and not exempt else None
+        if p.unblock_s <= 0 or exempt or v > 0.02:
+            self._still_s = 0.0
+            return
+        self._still_s += dt
+        if self._still_s < p.unblock_s or self._unblock is not None:
+            return
+        # the turn nearest the heading after which going straight on is free again
+        a, r = _seen_from_centre(scan, p.readout)
+        turns = np.radians(np.arange(-180, 180, 10.0))
+        turns = turns[np.argsort(np.abs(turns), kind="stable")][1:]
+        g = p.readout.guard_time_s
+        runs = np.array([guard_speed(a - turn, r, p.readout) * g for turn in turns])
+        ok = np.nonzero(runs >= p.unblock_free_m)[0]
+        k = int(ok[0]) if len(ok) else int(np.argmax(runs))
+        if runs[k] > 0:
+            self._unblock = (float(nf.wrap_rad(heading_rad + turns[k])), p.unblock_hold_s)
+            self.unblocks += 1
+        self._still_s = 0.0
 
     def _steer_exploration(self, heading_rad: float) -> None:
         """Turn the wandering heading away from a disliked artwork it points at."""
@@ -297,3 +358,17 @@ class MotorController:
             if along > -radius and abs(dx * uy - dy * ux) < radius:
                 return True
         return False
+
+
+def _seen_from_centre(scan: RangeScan, readout: ReadoutParams) -> tuple[np.ndarray, np.ndarray]:
+    """Every range reading as (angle, range) from the body centre, as the guard sees them,
+    with a reading at its sensor's maximum ("nothing seen") as infinitely far."""
+    parts = []
+    for kind in ("infrared", "ultrasonic", "laser"):
+        a = np.asarray(getattr(scan, f"{kind}_angles_rad"), dtype=float)
+        r = np.asarray(getattr(scan, f"{kind}_m"), dtype=float)
+        nothing = r >= float(getattr(scan, f"{kind}_max_m")) - 1e-9
+        if kind == "laser" and len(r):
+            a, r = laser_from_centre(a, r, readout)
+        parts.append((a, np.where(nothing, np.inf, r)))
+    return np.concatenate([q[0] for q in parts]), np.concatenate([q[1] for q in parts])

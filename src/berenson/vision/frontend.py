@@ -133,6 +133,10 @@ class Views:
     def __len__(self) -> int:
         return len(self.points)
 
+    def subset(self, keep: np.ndarray) -> Views:
+        """The focus points selected by ``keep`` (a boolean mask or indices), in order."""
+        return Views(self.points[keep], self.saliency[keep], self.views[keep], self.scale)
+
 
 class FrontEnd:
     """A front end with its sampling grids precomputed (reuse it across frames)."""

@@ -131,6 +131,8 @@ def test_teaching_poses_centre_the_artwork(museum) -> None:
         ({"teach_distances_m": ()}, "teach_distances_m"),
         ({"brain_model": "xm"}, "brain_model"),
         ({"neutral_views_at": "walls"}, "neutral_views_at"),
+        ({"far_teach_distances_m": (0.3,)}, "far_teach_distances_m"),
+        ({"far_teach_distances_m": (float("nan"),)}, "far_teach_distances_m"),
     ],
 )
 def test_params_validated(kw: dict, field: str) -> None:
@@ -157,7 +159,7 @@ def test_neutral_views_do_not_follow_the_route(museum) -> None:
     judged = {a.id: "positive" for a in museum.artworks[:2]}
     taught = {}
     for at in ("rooms", "route"):
-        p = replace(FAST, neutral_views=6, neutral_views_at=at)
+        p = replace(FAST, neutral_views=6, neutral_views_at=at, far_teach_distances_m=())
         for name, m in (("default", museum), ("other", other)):
             rec = _Recorder()
             V.teach(rec, m, judged, p, rng=3)

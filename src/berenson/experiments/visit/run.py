@@ -24,7 +24,7 @@ from berenson.body.head import EXPRESSIONS, Head, HeadParams
 from berenson.body.robot import Pose
 from berenson.body.ssc32 import HeadOutput
 from berenson.experiments.visit.observers import ObserverParams
-from berenson.motor.controller import HabituationParams, MotorController, MotorParams
+from berenson.motor.controller import MotorController, MotorParams
 
 LABELS = ("positive", "negative", "neutral", "surprise")
 
@@ -37,7 +37,13 @@ class VisitParams:
     ----------
     visit_s : simulated duration of the visiting phase.
     vision_hz : camera frames processed per second (seeds: 15-20).
-    teach_distances_m, teach_offsets_m : where the robot is centred on each artwork to learn.
+    teach_distances_m, teach_offsets_m : where the robot is centred on each artwork to learn
+        (every focus point of the image gets the artwork's value, as in the seeds).
+    far_teach_distances_m : further distances the robot is also centred on each artwork
+        from, learning only the focus points that lie on the artwork (the mediator points it
+        out; the walls and floor around it, most of a far view, are not given its value).
+        The route passes 4-8 m from the artworks, where views learned from 1.5-3 m alone are
+        recognised at chance. Empty = off (before issue 13's fifth pass).
     near_m : "near an artwork" for the approach ratio (issue: 2 m).
     fill_fraction : an artwork "fills the view" above this share of the frame.
     sample_hz : rate of the ground-truth samples behind the metrics.
@@ -58,6 +64,7 @@ class VisitParams:
     vision_hz: float = 15.0
     teach_distances_m: tuple[float, ...] = (1.5, 2.25, 3.0)
     teach_offsets_m: tuple[float, ...] = (-0.4, 0.0, 0.4)
+    far_teach_distances_m: tuple[float, ...] = (4.5, 6.0)
     near_m: float = 2.0
     fill_fraction: float = 0.2
     sample_hz: float = 5.0
@@ -83,6 +90,8 @@ class VisitParams:
             raise ValueError("fill_fraction must be in (0, 1)")
         if not self.teach_distances_m or any(d <= 0.5 for d in self.teach_distances_m):
             raise ValueError("teach_distances_m must be non-empty, each > 0.5 m")
+        if any(not (math.isfinite(d) and d > 0.5) for d in self.far_teach_distances_m):
+            raise ValueError("far_teach_distances_m must each be > 0.5 m")
         if self.neutral_views < 0:
             raise ValueError("neutral_views must be >= 0")
         if self.snapshots < 0:
@@ -94,7 +103,8 @@ class VisitParams:
 
         if self.habituation == self.motor.habituation.enabled:
             return self.motor
-        return replace(self.motor, habituation=HabituationParams(enabled=self.habituation))
+        hab = replace(self.motor.habituation, enabled=self.habituation)
+        return replace(self.motor, habituation=hab)
 
 
 @dataclass
@@ -123,11 +133,14 @@ def teaching_judgements(museum: Any, rng: RngLike = None) -> dict[str, str]:
     return {a.id: v.judge(a.id) for a, v in zip(museum.artworks, visitors, strict=True)}
 
 
-def _teaching_poses(museum: Any, artwork: Any, params: VisitParams) -> list[Pose]:
-    """Poses in front of ``artwork``, each turned so the artwork is centred (the joystick)."""
+def _teaching_poses(
+    museum: Any, artwork: Any, params: VisitParams, distances_m: Sequence[float] | None = None
+) -> list[Pose]:
+    """Poses in front of ``artwork``, each turned so the artwork is centred (the joystick),
+    at ``distances_m`` (default ``params.teach_distances_m``)."""
     side = np.array([-artwork.normal[1], artwork.normal[0]])
     poses = []
-    for d in params.teach_distances_m:
+    for d in params.teach_distances_m if distances_m is None else distances_m:
         for off in params.teach_offsets_m:
             p = artwork.centre_xy + d * artwork.normal + off * side
             c = artwork.centre_xy - p
@@ -153,12 +166,16 @@ def teach(
     for a in museum.artworks:
         if a.id not in judgements:
             continue
+        k = museum.artworks.index(a)
+        value = judgements[a.id]
         for pose in _teaching_poses(museum, a, params):
             frame = cam.frame(pose, rng=g)
             truth = [t for t in frame.truth if t.artwork_id == a.id]
             centre = truth[0].centre_px if truth else None
-            brain.learn(frame.image, judgements[a.id], centre=centre)
+            brain.learn(frame.image, value, centre=centre)
             n += 1
+        for pose in _teaching_poses(museum, a, params, params.far_teach_distances_m):
+            n += _learn_on_artwork(brain, cam.frame(pose, rng=g), k, a.id, value)
     tries = 0
     taught_neutral = 0
     max_tries = 20 * params.neutral_views
@@ -178,6 +195,28 @@ def teach(
         taught_neutral += 1
         n += 1
     return n
+
+
+def _learn_on_artwork(brain: Any, frame: Any, k: int, artwork_id: str, value: str) -> int:
+    """Learn only the focus points of ``frame`` that lie on artwork ``k``; 1 if any did."""
+    truth = [t for t in frame.truth if t.artwork_id == artwork_id]
+    if not truth:
+        return 0
+    views = brain.frontend.extract(frame.image, learning=True)
+    on = _points_on(views, frame.artwork_index, k)
+    if not on.any():
+        return 0
+    brain.learn_views(views.subset(on), brain.label_index(value), truth[0].centre_px)
+    return 1
+
+
+def _points_on(views: Any, artwork_index: np.ndarray, k: int) -> np.ndarray:
+    """Which focus points of ``views`` lie on artwork ``k`` of the frame's index image."""
+    h, w = artwork_index.shape
+    xy = np.rint(views.points / views.scale[None, :]).astype(np.intp)
+    x = np.clip(xy[:, 0], 0, w - 1)
+    y = np.clip(xy[:, 1], 0, h - 1)
+    return artwork_index[y, x] == k
 
 
 def neutral_view_places(museum: Any, at: str) -> list[np.ndarray]:
@@ -503,6 +542,11 @@ def run_visit(
         "vision_frames": n_vision,
         "habituation": params.habituation,
         "habituation_stops": ctrl.stops,
+        "habituation_releases": ctrl.releases,
+        "unblocks": ctrl.unblocks,
+        "far_teach_distances_m": list(params.far_teach_distances_m),
+        "unblock_s": motor_p.unblock_s,
+        "stop_release_attraction": motor_p.habituation.release_attraction,
         "route_detours": ctrl.route.detours,
         "route_skips": ctrl.route.skips,
         "behaviours_off": _behaviours_off(params.motor),

@@ -170,7 +170,10 @@ def summary_rows(s: dict[str, Any]) -> list[tuple[str, str, str]]:
          "the same against the learned values (separates the loop from recognition errors)"),
         ("approach ratio, against what it learned", _num(s["approach_ratio_learned"]), ""),
         ("stops in front of liked artworks", str(s.get("habituation_stops", 0)),
-         "habituation " + ("on" if s.get("habituation") else "off")),
+         "habituation " + ("on" if s.get("habituation") else "off")
+         + f"; {s.get('habituation_releases', 0)} ended early, the view no longer liked"),
+        ("turns clear of a contact", str(s.get("unblocks", 0)),
+         "times the robot stood still against something at its shoulder and turned clear"),
         ("behaviours switched off", ", ".join(s.get("behaviours_off", [])) or "none", ""),
         ("brain read-out", str(s.get("brain_model", "nm")).upper(), "NM: normalisation + competition; OM: old model"),
         ("head", str(s["head"]), ""),

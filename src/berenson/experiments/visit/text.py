@@ -59,7 +59,9 @@ def visit_lines(result: Any) -> list[str]:
         f"collisions: {s['collisions']} (simulation steps with the body blocked)",
         f"  time near artworks (within {s['near_m']:g} m, facing them): liked {s['time_near_liked_s']:.0f} s, "
         f"disliked {s['time_near_disliked_s']:.0f} s, neutral (learned as neither) {s['time_near_neutral_s']:.0f} s; "
-        f"stops in front of liked artworks: {s['habituation_stops']}",
+        f"stops in front of liked artworks: {s['habituation_stops']} "
+        f"({s.get('habituation_releases', 0)} ended early); "
+        f"turns clear of a contact: {s.get('unblocks', 0)}",
         f"  approach ratio: {s['approach_ratio']:.2f} (aim >= {AIM_APPROACH_RATIO:g}) = {s['approach_ratio_definition']}",
         f"  face agreement: {_pct(s['expression_agreement'])} (aim >= {100 * AIM_FACE_AGREEMENT:.0f} %) = share of "
         f"the {s['agreement_frames']} moments (5 per second) when an artwork filled >= {100 * s['fill_fraction']:.0f} % "
