@@ -65,7 +65,6 @@ def test_a_stop_whose_view_turns_disliked_ends_early() -> None:
     # stands; the next moves)
     first_below = next(i for i, pull in enumerate(pulls) if pull < 0.2)
     assert n == first_below + 1 and n < 30
-    assert pulls[first_below - 1] >= 0.2 if first_below else True
     assert mc.releases == 1
 
 

@@ -339,6 +339,16 @@ def obstacle_activity(ranges_m: np.ndarray, params: BehaviourParams) -> np.ndarr
 _KINDS = ("infrared", "ultrasonic", "laser")
 
 
+def nothing_seen(scan: RangeScan) -> np.ndarray:
+    """Which readings of a ``RangeScan`` (infrared, ultrasonic, laser, in that order) are at
+    their sensor's maximum range, i.e. "nothing seen"."""
+    return np.concatenate([
+        np.asarray(getattr(scan, f"{kind}_m"), dtype=float)
+        >= float(getattr(scan, f"{kind}_max_m")) - 1e-9
+        for kind in _KINDS
+    ])  # fmt: skip
+
+
 def scan_readings(
     scan: RangeScan, params: BehaviourParams
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -346,14 +356,9 @@ def scan_readings(
 
     A reading at a sensor's maximum range means "nothing seen" and gives no activity.
     """
-    ranges = [np.asarray(getattr(scan, f"{kind}_m"), dtype=float) for kind in _KINDS]
-    r = np.concatenate(ranges)
+    r = np.concatenate([np.asarray(getattr(scan, f"{kind}_m"), dtype=float) for kind in _KINDS])
     act = obstacle_activity(r, params)
-    start = 0
-    for kind, rk in zip(_KINDS, ranges, strict=True):
-        stop = start + len(rk)
-        act[start:stop][rk >= float(getattr(scan, f"{kind}_max_m")) - 1e-9] = 0.0
-        start = stop
+    act[nothing_seen(scan)] = 0.0
     angles = np.concatenate(
         [np.asarray(getattr(scan, f"{kind}_angles_rad"), dtype=float) for kind in _KINDS]
     )

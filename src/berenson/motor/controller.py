@@ -25,6 +25,7 @@ from berenson.motor.behaviours import (
     bump,
     camera_angle_rad,
     joystick_input,
+    nothing_seen,
     obstacle_input,
     scan_readings,
 )
@@ -283,11 +284,22 @@ class MotorController:
                 habituating = True
             if habituating:
                 v, w = 0.0, 0.0
-        self._watch_still(v, habituating or joystick is not None, heading_rad, scan)
+        self._watch_still(
+            v, habituating or joystick is not None, heading_rad, scan, g_angles, g_ranges
+        )
         return MotorOutput(v, w, phase, habituating, activity)
 
-    def _watch_still(self, v: float, exempt: bool, heading_rad: float, scan: RangeScan) -> None:
-        """The unblock rule's clock (see :class:`MotorParams`)."""
+    def _watch_still(
+        self,
+        v: float,
+        exempt: bool,
+        heading_rad: float,
+        scan: RangeScan,
+        angles: np.ndarray,
+        ranges: np.ndarray,
+    ) -> None:
+        """The unblock rule's clock (see :class:`MotorParams`); ``angles``, ``ranges``: the
+        readings as the guard sees them, from the body centre."""
         p = self.params
         dt = p.dt_s
         if self._unblock is not None:
@@ -299,18 +311,23 @@ class MotorController:
         self._still_s += dt
         if self._still_s < p.unblock_s or self._unblock is not None:
             return
-        # the turn nearest the heading after which going straight on is free again
-        a, r = _seen_from_centre(scan, p.readout)
+        turn = self._clear_turn(angles, np.where(nothing_seen(scan), np.inf, ranges))
+        if turn is not None:
+            self._unblock = (float(nf.wrap_rad(heading_rad + turn)), p.unblock_hold_s)
+            self.unblocks += 1
+        self._still_s = 0.0
+
+    def _clear_turn(self, angles: np.ndarray, ranges: np.ndarray) -> float | None:
+        """The turn nearest the heading (10 degree steps) after which going straight on is
+        free for ``unblock_free_m``; else the one with the longest free run (None: none)."""
+        p = self.params
         turns = np.radians(np.arange(-180, 180, 10.0))
         turns = turns[np.argsort(np.abs(turns), kind="stable")][1:]
         g = p.readout.guard_time_s
-        runs = np.array([guard_speed(a - turn, r, p.readout) * g for turn in turns])
+        runs = np.array([guard_speed(angles - turn, ranges, p.readout) * g for turn in turns])
         ok = np.nonzero(runs >= p.unblock_free_m)[0]
         k = int(ok[0]) if len(ok) else int(np.argmax(runs))
-        if runs[k] > 0:
-            self._unblock = (float(nf.wrap_rad(heading_rad + turns[k])), p.unblock_hold_s)
-            self.unblocks += 1
-        self._still_s = 0.0
+        return float(turns[k]) if runs[k] > 0 else None
 
     def _steer_exploration(self, heading_rad: float) -> None:
         """Turn the wandering heading away from a disliked artwork it points at."""
@@ -358,17 +375,3 @@ class MotorController:
             if along > -radius and abs(dx * uy - dy * ux) < radius:
                 return True
         return False
-
-
-def _seen_from_centre(scan: RangeScan, readout: ReadoutParams) -> tuple[np.ndarray, np.ndarray]:
-    """Every range reading as (angle, range) from the body centre, as the guard sees them,
-    with a reading at its sensor's maximum ("nothing seen") as infinitely far."""
-    parts = []
-    for kind in ("infrared", "ultrasonic", "laser"):
-        a = np.asarray(getattr(scan, f"{kind}_angles_rad"), dtype=float)
-        r = np.asarray(getattr(scan, f"{kind}_m"), dtype=float)
-        nothing = r >= float(getattr(scan, f"{kind}_max_m")) - 1e-9
-        if kind == "laser" and len(r):
-            a, r = laser_from_centre(a, r, readout)
-        parts.append((a, np.where(nothing, np.inf, r)))
-    return np.concatenate([q[0] for q in parts]), np.concatenate([q[1] for q in parts])

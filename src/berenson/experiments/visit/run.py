@@ -163,10 +163,9 @@ def teach(
     g = as_generator(rng)
     cam = get_camera(museum, SimParams().camera)
     n = 0
-    for a in museum.artworks:
+    for k, a in enumerate(museum.artworks):
         if a.id not in judgements:
             continue
-        k = museum.artworks.index(a)
         value = judgements[a.id]
         for pose in _teaching_poses(museum, a, params):
             frame = cam.frame(pose, rng=g)
