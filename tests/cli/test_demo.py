@@ -55,9 +55,15 @@ def test_demo_repeat_pools_the_seeds(tmp_path, capsys) -> None:
         one = json.loads((out / f"seed_{k}" / "summary.json").read_text())
         row = agg["per_seed"][k - 4]
         assert row["seed"] == k and row["approach_ratio"] == one["approach_ratio"]
+    met = agg["visits_meeting_every_aim"]
+    assert met == sum(r["meets_every_aim"] for r in agg["per_seed"])
+    assert f"every aim (every room reached, 0 collisions, approach ratio >= 2, face agreement >= 80 %) met in {met} of 2 visits" in printed  # fmt: skip
     lines = (out / "seeds.csv").read_text().splitlines()
     assert lines[0].startswith("seed,rooms_reached_share,approach_ratio") and len(lines) == 3
-    assert (out / "seeds.html").exists() and (out / "seeds.png").exists()
+    assert lines[0].endswith(",meets_every_aim")
+    page = (out / "seeds.html").read_text()
+    assert "visits meeting every aim" in page and "95 % interval" in page
+    assert (out / "seeds.png").exists()
 
 
 def test_demo_bad_repeat(tmp_path, capsys) -> None:

@@ -313,5 +313,39 @@ def test_summarise_visits_pools_frames_and_seconds() -> None:
     assert agg["seeds_with_approach_ratio_above_1"] == 1
     assert agg["collisions"] == 1 and agg["distance_m"] == 8.0
     assert [r["seed"] for r in agg["per_seed"]] == [7, 8, 9]
+    # only a meets every aim: b collides (and its face and ratio miss), c misses rooms
+    assert [r["meets_every_aim"] for r in agg["per_seed"]] == [True, False, False]
+    assert agg["visits_meeting_every_aim"] == 1 and agg["every_aim_rate"] == pytest.approx(1 / 3)
+    lo, hi = agg["every_aim_rate_ci95"]
+    assert 0 < lo < 1 / 3 < hi < 1
     with pytest.raises(ValueError):
         summarise_visits([a], [1, 2])
+
+
+def test_meets_every_aim_at_the_aims_edges() -> None:
+    from berenson.experiments.visit.run import meets_every_aim
+
+    ok = {"rooms_reached_share": 1.0, "collisions": 0, "approach_ratio": 2.0,
+          "expression_agreement": 0.8}  # fmt: skip
+    assert meets_every_aim(ok)  # the aims are inclusive
+    for k, v in (("rooms_reached_share", 2 / 3), ("collisions", 1), ("approach_ratio", 1.99),
+                 ("expression_agreement", 0.79), ("expression_agreement", None)):  # fmt: skip
+        assert not meets_every_aim(ok | {k: v}), k
+
+
+def test_wilson_interval_known_answers() -> None:
+    from berenson.experiments.visit.run import wilson_interval
+
+    z2 = 1.959964**2
+    # analytic ends: 0 of n -> [0, z^2 / (n + z^2)]; n of n -> [n / (n + z^2), 1]
+    lo, hi = wilson_interval(0, 10)
+    assert lo == 0.0 and hi == pytest.approx(z2 / (10 + z2))
+    lo, hi = wilson_interval(16, 16)
+    assert lo == pytest.approx(16 / (16 + z2)) and hi == pytest.approx(1.0)
+    # half of n: symmetric about 1/2, half-width z sqrt(n/4 + z^2/4) / (n + z^2)
+    lo, hi = wilson_interval(16, 32)
+    half = 1.959964 * math.sqrt(32 / 4 + z2 / 4) / (32 + z2)
+    assert (lo, hi) == (pytest.approx(0.5 - half), pytest.approx(0.5 + half))
+    for k, n in ((-1, 4), (5, 4), (0, 0)):
+        with pytest.raises(ValueError):
+            wilson_interval(k, n)

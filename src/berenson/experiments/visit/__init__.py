@@ -11,25 +11,31 @@ lines in words).
 """
 
 from berenson.experiments.visit.run import (
+    AIMS_IN_WORDS,
     LABELS,
     SEED_COLUMNS,
     VisitParams,
     VisitResult,
+    meets_every_aim,
     rooms_reached,
     run_visit,
     summarise_visits,
     teach,
     teaching_judgements,
+    wilson_interval,
 )
 
 __all__ = [
+    "AIMS_IN_WORDS",
     "LABELS",
     "SEED_COLUMNS",
     "VisitParams",
     "VisitResult",
+    "meets_every_aim",
     "rooms_reached",
     "run_visit",
     "summarise_visits",
     "teach",
     "teaching_judgements",
+    "wilson_interval",
 ]

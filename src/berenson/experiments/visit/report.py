@@ -166,6 +166,8 @@ def write_report(result: VisitResult, out_dir: str | Path) -> dict[str, Path]:
 
 
 def _fmt(v: Any) -> str:
+    if isinstance(v, bool):
+        return "yes" if v else "no"
     if isinstance(v, float):
         return "n/a" if math.isnan(v) else f"{v:.3g}"
     return html.escape(str(v))
@@ -233,6 +235,7 @@ SEED_COLUMN_WORDS = {
     "observations": "visitors' marks", "observations_right": "marks right",
     "learned_agrees_with_taught": "artworks learned as taught",
     "realtime_factor_cpu": "speed (x real time, CPU)",
+    "meets_every_aim": "meets every aim",
 }  # fmt: skip
 
 
@@ -270,6 +273,9 @@ def write_seeds_report(agg: dict[str, Any], out_dir: str | Path) -> dict[str, Pa
     n = len(rows)
     pooled = html_table(["figure", "value", "what it means"], [
         ("visits reaching every room", f"{agg.get('visits_reaching_every_room', 'n/a')} of {n}", ""),
+        ("visits meeting every aim", f"{agg.get('visits_meeting_every_aim', 'n/a')} of {n}"
+         + (" (rate 95 % interval {:.2f}-{:.2f}, Wilson)".format(*agg["every_aim_rate_ci95"])
+            if "every_aim_rate_ci95" in agg else ""), agg.get("aims", "")),
         ("approach ratio, pooled", _fmt(agg["approach_ratio_pooled"]), agg.get("approach_ratio_definition", "")),
         ("approach ratio, median / lowest", f"{_fmt(agg['approach_ratio_median'])} / {_fmt(agg['approach_ratio_min'])}", "over the visits"),
         ("time near liked / disliked artworks", f"{agg['time_near_liked_s']:.0f} s / {agg['time_near_disliked_s']:.0f} s", "all visits together"),

@@ -610,13 +610,48 @@ def _behaviours_off(motor: MotorParams) -> list[str]:
 
 # ------------------------------------------------------------------------------ many seeds
 
+#: Aims of issue 13 for every visit of the default length (with every room and 0 collisions).
+AIM_APPROACH_RATIO = 2.0
+AIM_FACE_AGREEMENT = 0.8
+AIMS_IN_WORDS = (
+    f"every room reached, 0 collisions, approach ratio >= {AIM_APPROACH_RATIO:g}, "
+    f"face agreement >= {100 * AIM_FACE_AGREEMENT:.0f} %"
+)
+
 #: Per-seed columns of :func:`summarise_visits` (CSV order).
 SEED_COLUMNS = (
     "seed", "rooms_reached_share", "approach_ratio", "time_near_liked_s", "time_near_disliked_s",
     "time_near_neutral_s", "expression_agreement", "agreement_frames", "collisions",
     "distance_m", "observations", "observations_right", "learned_agrees_with_taught",
-    "realtime_factor_cpu",
+    "realtime_factor_cpu", "meets_every_aim",
 )  # fmt: skip
+
+
+def meets_every_aim(summary: dict[str, Any]) -> bool:
+    """Whether one visit meets every aim of :data:`AIMS_IN_WORDS`."""
+    face = summary.get("expression_agreement")
+    return bool(
+        summary.get("rooms_reached_share") == 1.0
+        and summary["collisions"] == 0
+        and summary["approach_ratio"] >= AIM_APPROACH_RATIO
+        and face is not None
+        and face >= AIM_FACE_AGREEMENT
+    )
+
+
+def wilson_interval(k: int, n: int, *, z: float = 1.959964) -> tuple[float, float]:
+    """Wilson score interval of a success rate ``k / n`` (95 % by default).
+
+    The visits of different seeds are independent draws of the same visit, so the share of
+    them that meets the aims estimates a rate; 16 visits pin it down only loosely.
+    """
+    if not 0 <= k <= n or n <= 0:
+        raise ValueError(f"need 0 <= k <= n and n > 0, got k={k}, n={n}")
+    p = k / n
+    den = 1.0 + z * z / n
+    centre = (p + z * z / (2 * n)) / den
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / den
+    return max(0.0, centre - half), min(1.0, centre + half)
 
 
 def _seed_value(d: dict[str, Any], k: str) -> Any:
@@ -625,6 +660,8 @@ def _seed_value(d: dict[str, Any], k: str) -> Any:
         return d["readability"]["observations"] if "readability" in d else None
     if k == "observations_right":
         return d["readability"]["right"] if "readability" in d else None
+    if k == "meets_every_aim":
+        return meets_every_aim(d)
     return d.get(k)
 
 
@@ -662,8 +699,13 @@ def summarise_visits(summaries: Sequence[dict[str, Any]], seeds: Sequence[int]) 
     shares = [
         d["rooms_reached_share"] for d in summaries if d.get("rooms_reached_share") is not None
     ]
+    every_aim = sum(meets_every_aim(d) for d in summaries)
     return {
         "seeds": [int(s) for s in seeds],
+        "visits_meeting_every_aim": int(every_aim),
+        "every_aim_rate": every_aim / len(summaries),
+        "every_aim_rate_ci95": list(wilson_interval(every_aim, len(summaries))),
+        "aims": AIMS_IN_WORDS,
         "visits_reaching_every_room": int(sum(s_ == 1.0 for s_ in shares)),
         "rooms_reached_share_mean": float(np.mean(shares)) if shares else None,
         "table5": pool_table5([r["table5"] for r in watched]),

@@ -10,10 +10,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from berenson.experiments.visit.observers import SEEDS_TABLE5
-
-#: Aims of issue 13 for every visit of the default length.
-AIM_APPROACH_RATIO = 2.0
-AIM_FACE_AGREEMENT = 0.8
+from berenson.experiments.visit.run import AIM_APPROACH_RATIO, AIM_FACE_AGREEMENT
 
 
 def _pct(v: float | None, digits: int = 0) -> str:
@@ -106,4 +103,17 @@ def pooled_lines(agg: dict[str, Any], summaries: Sequence[dict[str, Any]]) -> li
         f"  readability (simulated visitors, RO-MAN Table V): {agg['observations_right']} of "
         f"{agg['observations']} marks right ({_pct(agg['readability_rate'])})",
         *table5_lines(agg["table5"], indent="    "),
+        *_every_aim_lines(agg, n),
+    ]
+
+
+def _every_aim_lines(agg: dict[str, Any], n: int) -> list[str]:
+    """The share of visits meeting every aim, with its 95 % interval (older summaries: none)."""
+    if "visits_meeting_every_aim" not in agg:
+        return []
+    lo, hi = agg["every_aim_rate_ci95"]
+    return [
+        f"  every aim ({agg['aims']}) met in {agg['visits_meeting_every_aim']} of {n} visits: "
+        f"rate {agg['every_aim_rate']:.2f}, 95 % interval {lo:.2f}-{hi:.2f} (Wilson; each seed an "
+        "independent visit)"
     ]
