@@ -88,11 +88,13 @@ def test_demo_without_a_behaviour(tmp_path, capsys) -> None:
 def test_demo_without_the_fifth_pass_parts(tmp_path, capsys) -> None:
     out = tmp_path / "abl5"
     rc = main(["demo", "--minutes", "0.1", "--vision-hz", "5", "--quiet", "--without", "far-teaching",
-               "--without", "unblock", "--without", "stop-release", "--out", str(out)])  # fmt: skip
+               "--without", "unblock", "--without", "stop-release", "--without", "stop-gate",
+               "--out", str(out)])  # fmt: skip
     assert rc == 0
     s = json.loads((out / "summary.json").read_text())
     assert s["far_teach_distances_m"] == [] and s["unblock_s"] == 0.0
     assert s["stop_release_attraction"] == 0.0 and s["behaviours_off"] == []
+    assert s["stop_liked_share_min"] == 0.0
     assert "turns clear of a contact" in (out / "index.html").read_text()
 
 

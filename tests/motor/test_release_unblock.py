@@ -33,9 +33,9 @@ def _scan(front_m: float = 4.0, *, touching_deg: float | None = None) -> RangeSc
 # ----------------------------------------------------------------------- release
 
 
-def _stop(release: float) -> MotorController:
+def _stop(release: float, liked_share_min: float = 0.0) -> MotorController:
     hab = HabituationParams(enabled=True, stop_s=3.0, refractory_s=2.0, memory_s=0.0,
-                            release_attraction=release)  # fmt: skip
+                            release_attraction=release, liked_share_min=liked_share_min)  # fmt: skip
     mc = MotorController(MotorParams(habituation=hab), rng=0)
     for _ in range(30):
         mc.observe(0.0, 160.0, "positive", 1.0, 0.1)
@@ -44,12 +44,15 @@ def _stop(release: float) -> MotorController:
     raise AssertionError("no stop")
 
 
-def _ticks_stopped(mc: MotorController, label: str) -> tuple[int, list[float]]:
-    """Ticks the stop goes on for while vision answers ``label``; the pull after each."""
+def _ticks_stopped(
+    mc: MotorController, label: str, *, share: bool = False
+) -> tuple[int, list[float]]:
+    """Ticks the stop goes on for while vision answers ``label``; the pull (``share``: the
+    liked share) after each."""
     n, pulls = 0, []
     for _ in range(60):
         mc.observe(0.0, 160.0, label, 1.0, 0.1)
-        pulls.append(mc.appreciation.attraction)
+        pulls.append(mc.liked_share if share else mc.appreciation.attraction)
         if not mc.step(heading_rad=0.0, x_m=2.0, y_m=3.0, scan=_scan(1.0)).habituating:
             return n, pulls
         n += 1
@@ -66,6 +69,27 @@ def test_a_stop_whose_view_turns_disliked_ends_early() -> None:
     first_below = next(i for i, pull in enumerate(pulls) if pull < 0.2)
     assert n == first_below + 1 and n < 30
     assert mc.releases == 1
+
+
+def test_a_stop_needs_and_keeps_a_mostly_liked_view() -> None:
+    # The liked share is a leaky average of "positive" answers: after n positive answers
+    # 0.1 s apart (tau 1 s) it is 1 - exp(-0.1 n), so it passes 0.5 at the 7th.
+    mc = _stop(0.0, liked_share_min=0.5)
+    assert mc.liked_share >= 0.5 and mc.stops == 1
+    plain = _stop(0.0)
+    assert plain.liked_share < 0.5  # the ungated stop starts earlier, on fewer answers
+    start = mc.liked_share
+    n, shares = _ticks_stopped(mc, "negative", share=True)
+    assert shares[0] == pytest.approx(start * math.exp(-0.1))
+    first_below = next(i for i, v in enumerate(shares) if v < 0.5)
+    assert n == first_below + 1 and n < 30
+    # a stop whose answers stay positive is not cut
+    mc = _stop(0.0, liked_share_min=0.5)
+    assert _ticks_stopped(mc, "positive", share=True)[0] == 30
+    assert HabituationParams().liked_share_min == 0.5  # on by default since the sixth pass
+    for bad in ({"liked_share_min": 1.5}, {"liked_share_tau_s": 0.0}):
+        with pytest.raises(ValueError):
+            HabituationParams(**bad)
 
 
 def test_a_stop_whose_view_stays_liked_lasts_stop_s() -> None:
@@ -125,3 +149,4 @@ def test_unblock_params_are_checked() -> None:
         MotorParams(unblock_gain=0.0)
     with pytest.raises(ValueError, match="release_attraction"):
         HabituationParams(release_attraction=0.9)
+

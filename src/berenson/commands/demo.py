@@ -16,7 +16,7 @@ HELP = "teach Berenson, let it visit the simulated museum alone, and write an HT
 
 #: What ``--without`` can switch off.
 WITHOUT = (
-    "appreciation", "route", "exploration", "far-teaching", "unblock", "stop-release",
+    "appreciation", "route", "exploration", "far-teaching", "unblock", "stop-release", "stop-gate",
 )  # fmt: skip
 
 
@@ -63,7 +63,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--without", action="append", choices=WITHOUT, default=[], metavar="PART",
         help="switch a part off, for ablations (repeatable): the behaviours appreciation, route, "
              "exploration; far-teaching (teach from 1.5-3 m only), unblock (no turning clear of "
-             "a contact), stop-release (every stop lasts its full time)",
+             "a contact), stop-release (every stop lasts its full time), stop-gate (a stop needs no "
+             "mostly liked view)",
     )  # fmt: skip
     p.add_argument(
         "--repeat", type=int, default=1, metavar="N",
@@ -225,6 +226,8 @@ def _motor_params(without: list[str]):
         mp = replace(mp, unblock_s=0.0)
     if "stop-release" in without:
         mp = replace(mp, habituation=replace(mp.habituation, release_attraction=0.0))
+    if "stop-gate" in without:
+        mp = replace(mp, habituation=replace(mp.habituation, liked_share_min=0.0))
     if "appreciation" in without:
         mp = replace(mp, behaviours=replace(mp.behaviours, appreciation_gain=0.0))
     if "route" in without:

@@ -62,6 +62,12 @@ class HabituationParams:
         this (the view the robot stopped at is no longer recognised as liked: there is no
         reason left to stand there; issue 13's fifth pass); 0 = every stop lasts ``stop_s``
         (before).
+    liked_share_min : a stop starts, and goes on, only while the liked share (a leaky average,
+        time constant ``liked_share_tau_s``, of the vision answers that were "positive") is
+        at least this. The pull can stay up on a few liked answers among many disliked
+        ones; then the robot stood sad-faced in front of what it "liked" (issue 13's sixth
+        pass: over seeds 32-95, 47 of 64 visits meet every aim with 0.5 against 44 of 64
+        with 0, docs/visit.md). 0 = off (before).
     """
 
     enabled: bool = False
@@ -74,6 +80,8 @@ class HabituationParams:
     memory_gain: float = 0.2
     memory_radius_m: float = 1.0
     release_attraction: float = 0.2
+    liked_share_min: float = 0.5
+    liked_share_tau_s: float = 1.0
 
     def __post_init__(self) -> None:
         for name in ("stop_s", "refractory_s", "front_range_m", "aligned_deg", "memory_radius_m"):
@@ -85,6 +93,10 @@ class HabituationParams:
             raise ValueError("memory_s must be >= 0")
         if not 0 <= self.memory_gain <= 1:
             raise ValueError("memory_gain must be in [0, 1]")
+        if not 0 <= self.liked_share_min <= 1:
+            raise ValueError("liked_share_min must be in [0, 1]")
+        if not self.liked_share_tau_s > 0:
+            raise ValueError("liked_share_tau_s must be > 0")
         if not 0 <= self.release_attraction <= self.attraction:
             raise ValueError("release_attraction must be in [0, attraction]")
 
@@ -167,6 +179,7 @@ class MotorController:
         self.exploration = Exploration(params.behaviours, n, explore_rng)
         self.switch = BehaviourSwitch(params.switching)
         self._stop_left_s = 0.0
+        self.liked_share = 0.0  # leaky share of recent vision answers that were "positive"
         self._refractory_left_s = 0.0
         self.stops = 0
         self.releases = 0  # stops ended early (release_attraction)
@@ -190,6 +203,8 @@ class MotorController:
         """Feed one vision answer (winner column, value, strength) to appreciation
         (``other_px``: the best other object in view after a negative winner).
         A liked view pointing at a habituated spot counts ``memory_gain`` times its strength."""
+        k = 1.0 - math.exp(-dt_s / self.params.habituation.liked_share_tau_s)
+        self.liked_share += k * (float(label == "positive") - self.liked_share)
         if label == "positive" and self.habituated and self._xy_m is not None:
             target = heading_rad + camera_angle_rad(x_px)
             if self._points_at_habituated(target):
@@ -266,7 +281,10 @@ class MotorController:
         if hab.enabled and joystick is None:
             if self._stop_left_s > 0:
                 self._stop_left_s -= dt
-                if self.appreciation.attraction < hab.release_attraction:
+                if (
+                    self.appreciation.attraction < hab.release_attraction
+                    or self.liked_share < hab.liked_share_min
+                ):
                     self._stop_left_s = 0.0
                     self.releases += 1
                 habituating = True
@@ -345,7 +363,7 @@ class MotorController:
         if self.switch.weights()[0] == 0:
             return False
         tr = self.appreciation.trace
-        if tr.max() < hab.attraction:
+        if tr.max() < hab.attraction or self.liked_share < hab.liked_share_min:
             return False
         target = float(nf.angles_rad(self.n)[int(np.argmax(tr))])
         if abs(float(nf.circular_distance_rad(target, heading_rad))) > math.radians(

@@ -546,6 +546,7 @@ def run_visit(
         "far_teach_distances_m": list(params.far_teach_distances_m),
         "unblock_s": motor_p.unblock_s,
         "stop_release_attraction": motor_p.habituation.release_attraction,
+        "stop_liked_share_min": motor_p.habituation.liked_share_min,
         "route_detours": ctrl.route.detours,
         "route_skips": ctrl.route.skips,
         "behaviours_off": _behaviours_off(params.motor),
