@@ -149,4 +149,3 @@ def test_unblock_params_are_checked() -> None:
         MotorParams(unblock_gain=0.0)
     with pytest.raises(ValueError, match="release_attraction"):
         HabituationParams(release_attraction=0.9)
-
