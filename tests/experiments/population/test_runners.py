@@ -69,8 +69,11 @@ def test_corrupt_image_fails_before_any_robot_on_dask(study_dir, tmp_path, dask_
     assert not list((tmp_path / "o").glob("robots/*.json"))
 
 
-def test_dask_worker_dying_is_retried(study, tmp_path, monkeypatch):
-    """A Dask worker process that dies mid-run: its robot runs again on a new worker."""
+@pytest.mark.parametrize("n_workers", [2, 1])
+def test_dask_worker_dying_is_retried(study, tmp_path, monkeypatch, n_workers):
+    """A Dask worker process that dies mid-run: its robot runs again on a new worker. With one
+    worker the study dies with it too: it must be computed again, not lost (as scattered data
+    would be, cancelling every robot)."""
     distributed = pytest.importorskip("distributed")
     import logging
     import os
@@ -82,7 +85,7 @@ def test_dask_worker_dying_is_retried(study, tmp_path, monkeypatch):
     env = {"PYTHONPATH": os.pathsep.join([here, os.environ.get("PYTHONPATH", "")])}
     with (
         distributed.LocalCluster(
-            n_workers=2,
+            n_workers=n_workers,
             threads_per_worker=1,
             processes=True,
             host="127.0.0.1",

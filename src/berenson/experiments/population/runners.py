@@ -133,7 +133,7 @@ def _dask(
     with dask_session(scheduler) as client:
         from distributed import as_completed
 
-        remote = client.scatter(study, broadcast=True, hash=False)
+        remote = shared_on_cluster(client, study)
         parts: list[Any] = []
         n_workers = max(1, len(client.scheduler_info().get("workers", {})))
         fe = _brain_frontend(study) if todo else None
@@ -194,6 +194,20 @@ def _precompute_local(study: Study, todo: Sequence[RobotPlan], workers: int) -> 
 
 
 PROBE_TIMEOUT_S = 3.0
+
+
+def _identity(obj: Any) -> Any:
+    return obj
+
+
+def shared_on_cluster(client: Any, obj: Any) -> Any:
+    """A future of ``obj`` for many tasks of ``client`` to share, sent to the cluster once.
+
+    A task's result, not scattered data: the scheduler cannot recompute scattered data, so
+    when the only worker holding it dies, every task needing it is cancelled ("lost
+    scattered data", then "already forgotten"). This one is computed again.
+    """
+    return client.submit(_identity, obj, pure=False)
 
 
 @contextlib.contextmanager

@@ -22,7 +22,7 @@ from typing import Any
 
 from berenson.errors import BerensonError
 from berenson.experiments.population import _die_with_parent, _one_cv2_thread
-from berenson.experiments.population.runners import dask_session
+from berenson.experiments.population.runners import dask_session, shared_on_cluster
 from berenson.experiments.visit.run import VisitParams
 from berenson.experiments.workers import tune_worker
 from berenson.io import atomic_open, write_json
@@ -154,8 +154,8 @@ def _dask(
     with dask_session(scheduler) as client:
         from distributed import as_completed
 
-        # the museum goes to each worker once, not with every task
-        remote = client.scatter(museum, broadcast=True, hash=False) if museum is not None else None
+        # the museum goes to the cluster once, not with every task
+        remote = shared_on_cluster(client, museum) if museum is not None else None
         futs = [client.submit(_dask_task, params, remote, s, pure=False) for s in todo]
         for f in as_completed(futs):
             try:
