@@ -273,9 +273,8 @@ def write_seeds_report(agg: dict[str, Any], out_dir: str | Path) -> dict[str, Pa
     n = len(rows)
     pooled = html_table(["figure", "value", "what it means"], [
         ("visits reaching every room", f"{agg.get('visits_reaching_every_room', 'n/a')} of {n}", ""),
-        ("visits meeting every aim", f"{agg.get('visits_meeting_every_aim', 'n/a')} of {n}"
-         + (" (rate 95 % interval {:.2f}-{:.2f}, Wilson)".format(*agg["every_aim_rate_ci95"])
-            if "every_aim_rate_ci95" in agg else ""), agg.get("aims", "")),
+        ("visits meeting every aim", f"{agg['visits_meeting_every_aim']} of {n} (rate 95 % interval "
+         "{:.2f}-{:.2f}, Wilson)".format(*agg["every_aim_rate_ci95"]), agg["aims"]),
         ("approach ratio, pooled", _fmt(agg["approach_ratio_pooled"]), agg.get("approach_ratio_definition", "")),
         ("approach ratio, median / lowest", f"{_fmt(agg['approach_ratio_median'])} / {_fmt(agg['approach_ratio_min'])}", "over the visits"),
         ("time near liked / disliked artworks", f"{agg['time_near_liked_s']:.0f} s / {agg['time_near_disliked_s']:.0f} s", "all visits together"),

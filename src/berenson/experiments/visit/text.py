@@ -92,6 +92,7 @@ def pooled_lines(agg: dict[str, Any], summaries: Sequence[dict[str, Any]]) -> li
         for d in summaries
     )
     no_coll = sum(d["collisions"] == 0 for d in summaries)
+    lo, hi = agg["every_aim_rate_ci95"]
     return [
         f"{n} visits: every room reached in {agg['visits_reaching_every_room']} of {n}; "
         f"0 collisions in {no_coll} of {n} ({agg['collisions']} in all)",
@@ -103,17 +104,7 @@ def pooled_lines(agg: dict[str, Any], summaries: Sequence[dict[str, Any]]) -> li
         f"  readability (simulated visitors, RO-MAN Table V): {agg['observations_right']} of "
         f"{agg['observations']} marks right ({_pct(agg['readability_rate'])})",
         *table5_lines(agg["table5"], indent="    "),
-        *_every_aim_lines(agg, n),
-    ]
-
-
-def _every_aim_lines(agg: dict[str, Any], n: int) -> list[str]:
-    """The share of visits meeting every aim, with its 95 % interval (older summaries: none)."""
-    if "visits_meeting_every_aim" not in agg:
-        return []
-    lo, hi = agg["every_aim_rate_ci95"]
-    return [
         f"  every aim ({agg['aims']}) met in {agg['visits_meeting_every_aim']} of {n} visits: "
         f"rate {agg['every_aim_rate']:.2f}, 95 % interval {lo:.2f}-{hi:.2f} (Wilson; each seed an "
-        "independent visit)"
+        "independent visit)",
     ]
